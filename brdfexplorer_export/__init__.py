@@ -1,0 +1,28 @@
+"""brdfexplorer_export: fast specular lobes for Disney's BRDF Explorer, exported and checked.
+
+Public API:
+    cubic_coefficients(n) -> (a, b, c, d)     the paper's cubic, float64, vectorised
+    rational_coefficients(n) -> (a, b)        the paper's tail c / (a - b c)
+    load(path) / loads(text)                  read an analytic .brdf and evaluate its GLSL
+    BrdfxError                                every user-caused error (file, line, column)
+"""
+__version__ = "0.1.0"
+
+from .errors import BrdfxError  # noqa: E402
+from .lobemath import cubic_coefficients, rational_coefficients  # noqa: E402
+
+
+def load(path):
+    """Read an analytic .brdf file into an evaluable BRDF (see glsl.program)."""
+    from .glsl.program import load as _load
+    return _load(path)
+
+
+def loads(text, path=None):
+    """Like load(), from the text of a .brdf file."""
+    from .glsl.program import loads as _loads
+    return _loads(text, path)
+
+
+__all__ = ["__version__", "BrdfxError", "cubic_coefficients", "rational_coefficients",
+           "load", "loads"]

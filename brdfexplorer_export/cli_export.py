@@ -1,0 +1,153 @@
+"""`brdfx export` and `brdfx coefficients`, and the export step of `brdfx demo`."""
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+import numpy as np
+
+from . import export, lobemath, lobes
+from .errors import BrdfxError
+
+TABLE_N = (1, 2, 25, 256, 1000)
+
+
+def add_commands(sub) -> None:
+    p = sub.add_parser("export", help="write BRDF Explorer .brdf files",
+                       description="Write the standard set of .brdf files (the ones "
+                       "committed in brdfs/), or the methods named with --method.")
+    p.add_argument("--method", action="append", metavar="NAME",
+                   choices=[m.name for m in lobes.METHODS],
+                   help="export this method only (repeatable); choices: "
+                   + ", ".join(m.name for m in lobes.METHODS))
+    p.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
+                   help="slider range of n (default 1 256)")
+    p.add_argument("--coefficients", choices=lobes.MODES, default=None,
+                   help="how coefficients reach the shader (default: table)")
+    p.add_argument("--n", type=float, help="the fixed n of --coefficients literal")
+    p.add_argument("--form", choices=lobes.FORMS, default=None,
+                   help="stable (default) or the paper's monomial form")
+    p.add_argument("--argument", choices=("NdotH", "RdotV"),
+                   help="default lobe argument (default: the method's own)")
+    p.add_argument("--name", help="file stem when exporting one method")
+    p.add_argument("-o", "--output", default="brdfs", help="output folder (default brdfs)")
+    p.add_argument("--force", action="store_true",
+                   help="overwrite files that brdfx did not write")
+    p.add_argument("--check", action="store_true",
+                   help="write nothing; exit 1 if any file differs from what would be written")
+    p.set_defaults(func=run_export)
+
+    c = sub.add_parser("coefficients", help="print the paper's coefficients for some n")
+    c.add_argument("n", nargs="*", type=float, help=f"exponents (default {TABLE_N})")
+    c.add_argument("--json", action="store_true", help="machine-readable output")
+    c.set_defaults(func=run_coefficients)
+
+
+def selected_specs(args) -> list[export.ExportSpec]:
+    custom = any(v is not None for v in (args.n_range, args.coefficients, args.n,
+                                         args.form, args.argument, args.name))
+    if not args.method:
+        if custom:
+            raise BrdfxError("options --n-range/--coefficients/--n/--form/--argument/"
+                             "--name need --method")
+        return export.standard_specs()
+    if args.name and len(args.method) > 1:
+        raise BrdfxError("--name needs exactly one --method")
+    if args.n is not None and args.coefficients not in (None, "literal"):
+        raise BrdfxError("--n is the fixed n of --coefficients literal")
+    mode = args.coefficients or ("literal" if args.n is not None else "table")
+    try:
+        delivery = lobes.Delivery(mode=mode, n_range=tuple(args.n_range or (1.0, 256.0)),
+                                  n=args.n, form=args.form or "stable")
+    except ValueError as exc:
+        raise BrdfxError(str(exc)) from None
+    specs = []
+    for name in args.method:
+        stem = args.name or _stem(name, delivery, args.argument)
+        specs.append(export.ExportSpec(stem, (name,), delivery, argument=args.argument))
+    return specs
+
+
+def _stem(name: str, d: lobes.Delivery, argument) -> str:
+    stem = name
+    if d.n_range != (1.0, 256.0) and d.mode != "literal":
+        stem += "_wide" if d.n_range == export.WIDE else f"_n{d.n_range[0]:g}-{d.n_range[1]:g}"
+    if d.mode == "literal":
+        stem += f"_literal_n{d.n:g}"
+    elif d.mode == "closed-form":
+        stem += "_closed_form"
+    if d.form == "paper":
+        stem += "_monomial"
+    if argument and argument != lobes.get(name).argument:
+        stem += "_" + argument
+    return stem
+
+
+def run_export(args) -> int:
+    specs = selected_specs(args)
+    if args.check:
+        stale = export.check_specs(specs, args.output)
+        for path in stale:
+            print(f"stale: {path} (regenerate with: brdfx export -o {args.output})")
+        if stale:
+            return 1
+        print(f"{len(specs)} files in {args.output} are up to date")
+        return 0
+    for m in {n for s in specs for n in s.methods}:
+        d = specs[0].delivery
+        if d.form not in lobes.get(m).forms:
+            raise BrdfxError(f"method {m} has no {d.form!r} form")
+    paths = export.write_specs(specs, args.output, force=args.force)
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
+
+
+def coefficient_rows(ns) -> list[dict]:
+    ns = np.asarray(ns, dtype=np.float64)
+    a, b, c1, d = lobemath.cubic_coefficients(ns)
+    ra, rb = lobemath.rational_coefficients(ns)
+    q, s = lobemath.half_point(ns)
+    k, alpha, beta, gamma = lobemath.cubic_t_coefficients(ns)
+    rows = []
+    for i, n in enumerate(ns):
+        rows.append({"n": float(n), "q": float(q[i]), "cubic_a": float(a[i]),
+                     "cubic_b": float(b[i]), "cubic_c": float(c1[i]), "cubic_d": float(d[i]),
+                     "rational_a": float(ra[i]), "rational_b": float(rb[i]),
+                     "t_k": float(k[i]), "t_alpha": float(alpha[i]),
+                     "t_beta": float(beta[i]), "t_gamma": float(gamma[i])})
+    return rows
+
+
+def format_coefficient_table(rows) -> str:
+    head = (f"{'n':>6} {'q':>10} {'a':>14} {'b':>15} {'c':>14} {'d':>2} "
+            f"{'g: a':>10} {'g: b':>6}   t-form: {'k':>9} {'alpha':>8} {'beta':>8} {'gamma':>9}")
+    out = [head]
+    for r in rows:
+        out.append(f"{r['n']:>6g} {r['q']:>10.7f} {r['cubic_a']:>14.6f} {r['cubic_b']:>15.6f} "
+                   f"{r['cubic_c']:>14.6f} {r['cubic_d']:>2g} {r['rational_a']:>10.5f} "
+                   f"{r['rational_b']:>6g}           {r['t_k']:>9.4f} {r['t_alpha']:>8.6f} "
+                   f"{r['t_beta']:>8.6f} {r['t_gamma']:>9.3e}")
+    return "\n".join(out)
+
+
+def run_coefficients(args) -> int:
+    try:
+        rows = coefficient_rows(args.n or TABLE_N)
+    except ValueError as exc:
+        raise BrdfxError(str(exc)) from None
+    if args.json:
+        json.dump(rows, sys.stdout, indent=1)
+        print()
+    else:
+        print(format_coefficient_table(rows))
+    return 0
+
+
+def demo_step(out_dir, args) -> list[str]:
+    folder = os.path.join(out_dir, "brdfs")
+    paths = export.write_specs(export.standard_specs(), folder, force=args.force)
+    return [f"exported {len(paths)} .brdf files to {folder}",
+            "paper's coefficients (cubic a c^3 + b c^2 + c c + d; tail c / (a - b c)):",
+            format_coefficient_table(coefficient_rows(TABLE_N))]

@@ -1,0 +1,34 @@
+"""The one exception type for errors a user can cause (bad file, bad GLSL, bad option)."""
+from __future__ import annotations
+
+
+class BrdfxError(Exception):
+    """An input error with its location: printed by the CLI as one line, exit status 2.
+
+    `line` and `column` are 1-based and count lines of the whole file (not of a
+    section), so an editor can jump straight to them.
+    """
+
+    def __init__(self, message: str, file: str | None = None,
+                 line: int | None = None, column: int | None = None):
+        super().__init__(message)
+        self.message = message
+        self.file = file
+        self.line = line
+        self.column = column
+
+    def located(self, file: str | None = None, line: int | None = None,
+                column: int | None = None) -> "BrdfxError":
+        """Fill in the location parts that are still unknown (returns self)."""
+        self.file = self.file or file
+        self.line = self.line if self.line is not None else line
+        self.column = self.column if self.column is not None else column
+        return self
+
+    def __str__(self) -> str:
+        where = [self.file or "<input>"]
+        if self.line is not None:
+            where.append(str(self.line))
+            if self.column is not None:
+                where.append(str(self.column))
+        return ":".join(where) + ": " + self.message
