@@ -58,11 +58,9 @@ def _parameters(spec: ExportSpec, argument: str) -> list[Parameter]:
                Parameter("bool", "divide_by_NdotL", True),
                Parameter("bool", "use_RdotV", argument == "RdotV")]
     if spec.compare:
-        first = True
-        for name in spec.methods:
-            if not lobes.get(name).exact:
-                params.append(Parameter("bool", f"show_{name}", first))
-                first = False
+        shown = [n for n in spec.methods if not lobes.get(n).baseline]
+        default = "paper_combined" if "paper_combined" in shown else shown[0]
+        params += [Parameter("bool", f"show_{n}", n == default) for n in shown]
         params.append(Parameter("bool", "error_channels", False))
     params += [Parameter("color", "diffuse_color", (1.0, 1.0, 1.0)),
                Parameter("color", "specular_color", (1.0, 1.0, 1.0))]
@@ -87,7 +85,7 @@ def _brdf_function(spec: ExportSpec, n_expr: str) -> str:
     keyword = "if"
     for name in spec.methods:
         m = lobes.get(name)
-        if m.exact:
+        if m.baseline:
             continue
         body += (f"    {keyword} (show_{name})\n"
                  f"        lobe = {m.function_name}(c, {n_expr});\n")
@@ -115,7 +113,7 @@ def build(spec: ExportSpec) -> BrdfFile:
     blocks: dict[str, str] = {}
     functions = []
     for m in methods:
-        if spec.compare and m.exact:
+        if spec.compare and m.baseline:
             continue
         g = m.glsl(m, d)
         for key, text in g.blocks:

@@ -150,3 +150,43 @@ def compile_file(path_or_file) -> GLProgram:
 def gl_required() -> bool:
     """CI sets BRDFX_REQUIRE_GL=1 so that a missing GL context fails instead of skipping."""
     return os.environ.get("BRDFX_REQUIRE_GL", "") not in ("", "0")
+
+
+@functools.lru_cache(maxsize=64)
+def _lobe_program(method_name: str, delivery):
+    from . import lobes
+    m = lobes.get(method_name)
+    g = m.glsl(m, delivery)
+    source = ("#version 410\nuniform float brdfx_n;\n"
+              + "".join(text for _, text in g.blocks) + g.function
+              + "in float brdfx_c;\nout float brdfx_out;\nvoid main()\n{\n"
+              f"    brdfx_out = {m.function_name}(brdfx_c, brdfx_n);\n"
+              "    gl_Position = vec4(0.0);\n}\n")
+    try:
+        return context().program(vertex_shader=source, varyings=["brdfx_out"])
+    except Exception as exc:
+        raise RuntimeError(f"registry GLSL for {method_name} does not compile: {exc}") from None
+
+
+def lobe_values(method_name: str, delivery, c, n: float) -> np.ndarray:
+    """The registry's GLSL lobe function, compiled and run on the GL device.
+
+    c is rounded to float32 first (what the shader receives); returns float32 values,
+    so errors can be taken against the float64 reference at the very same c.
+    """
+    ctx = context()
+    prog = _lobe_program(method_name, delivery)
+    c32 = np.ascontiguousarray(np.asarray(c, dtype=np.float32).ravel())
+    if "brdfx_n" in prog:
+        prog["brdfx_n"].value = float(n)
+    vbo = ctx.buffer(c32.tobytes())
+    out = ctx.buffer(reserve=max(c32.size, 1) * 4)
+    vao = ctx.vertex_array(prog, [(vbo, "f", "brdfx_c")])
+    try:
+        vao.transform(out, vertices=c32.size)
+        values = np.frombuffer(out.read(), dtype=np.float32)[:c32.size].copy()
+    finally:
+        vao.release()
+        vbo.release()
+        out.release()
+    return values.reshape(np.shape(c))

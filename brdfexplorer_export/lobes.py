@@ -78,6 +78,7 @@ class Method:
     n_min: float = 0.0                    # valid n: n_min < n (or <= for paper methods)
     n_max: float = math.inf
     exact: bool = False                   # computes cos^n itself (no approximation)
+    baseline: bool = False                # is pow(c, n): the "exact" of comparisons
     paper: bool = False                   # proposed by the paper
     cost_class: str = ""                  # what the GLSL does, in words
 
@@ -226,9 +227,10 @@ _LOG2E = glsl_float(1.0 / math.log(2.0))
 
 METHODS: tuple[Method, ...] = (
     Method("blinn_phong", "Blinn-Phong, exact: pow(N.H, n)", lobemath.exact,
-           _simple("pow(c, n)"), exact=True, cost_class="one pow"),
+           _simple("pow(c, n)"), exact=True, baseline=True, cost_class="one pow"),
     Method("phong", "Phong, exact: pow(R.V, n)", lobemath.exact,
-           _simple("pow(c, n)"), argument="RdotV", exact=True, cost_class="one pow"),
+           _simple("pow(c, n)"), argument="RdotV", exact=True, baseline=True,
+           cost_class="one pow"),
     Method("exp2_log2", "exp2(n * log2(c))", lobemath.exact,
            _simple("exp2(n * log2(c))"), exact=True, cost_class="log2 + exp2"),
     Method("paper_cubic", "the paper's cubic f (epicenter only)", lobemath.cubic_t,

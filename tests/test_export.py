@@ -1,0 +1,118 @@
+"""The exporter: the committed brdfs/ set, reproducibility, safety of writes, CLI errors."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from brdfexplorer_export import cli, export, lobes
+from brdfexplorer_export.brdffile import load_file
+
+ROOT = Path(__file__).resolve().parents[1]
+BRDFS = ROOT / "brdfs"
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "brdfexplorer_export", *args],
+                          capture_output=True, text=True, cwd=ROOT)
+
+
+def test_committed_brdfs_are_what_the_exporter_writes():
+    r = run_cli("export", "--check", "-o", str(BRDFS))
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_export_regenerates_byte_for_byte(tmp_path):
+    assert cli.main(["export", "-o", str(tmp_path)]) == 0
+    names = sorted(os.listdir(tmp_path))
+    assert names == sorted(s.filename for s in export.standard_specs())
+    for name in names:
+        assert (tmp_path / name).read_bytes() == (BRDFS / name).read_bytes(), name
+
+
+def test_check_fails_on_a_stale_or_missing_file(tmp_path, capsys):
+    cli.main(["export", "-o", str(tmp_path)])
+    (tmp_path / "schlick.brdf").write_text((tmp_path / "schlick.brdf").read_text() + "\n# x\n")
+    os.remove(tmp_path / "compare.brdf")
+    assert cli.main(["export", "--check", "-o", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    assert "schlick.brdf" in out and "compare.brdf" in out
+
+
+def test_required_files_and_sliders():
+    names = {p.name for p in BRDFS.iterdir()}
+    for m in lobes.METHODS:
+        assert f"{m.name}.brdf" in names and f"{m.name}_wide.brdf" in names
+    gg = load_file(BRDFS / "paper_combined.brdf")
+    n = gg.parameter("n")
+    assert (n.kind, n.min, n.max) == ("float", 1.0, 256.0)
+    assert load_file(BRDFS / "paper_combined_wide.brdf").parameter("n").max >= 1000
+    for p in BRDFS.iterdir():
+        bf = load_file(p)
+        kinds = {q.name: (q.kind, q.default) for q in bf.parameters}
+        assert kinds["divide_by_NdotL"] == ("bool", True)
+        assert kinds["use_RdotV"][0] == "bool"
+        assert kinds["diffuse_weight"] == ("float", 0.0)
+        assert kinds["specular_weight"] == ("float", 1.0)
+        assert kinds["specular_color"] == ("color", (1.0, 1.0, 1.0))
+        header = "\n".join(bf.comments)
+        assert header.startswith(export.GENERATOR_MARK)
+        for word in ("method:", "coefficients:"):
+            assert word in header
+        assert "n range:" in header or "n: fixed at" in header
+    compare = load_file(BRDFS / "compare.brdf")
+    shows = [q.name for q in compare.parameters if q.name.startswith("show_")]
+    assert len(shows) >= 6 and "show_paper_combined" in shows
+    assert compare.parameter("error_channels").kind == "bool"
+    assert load_file(BRDFS / "phong.brdf").parameter("use_RdotV").default is True
+
+
+def test_refuses_to_overwrite_a_file_it_did_not_write(tmp_path, capsys):
+    mine = tmp_path / "schlick.brdf"
+    mine.write_text("analytic\n# my own work\n")
+    assert cli.main(["export", "--method", "schlick", "-o", str(tmp_path)]) == 2
+    assert "use --force" in capsys.readouterr().err
+    assert mine.read_text() == "analytic\n# my own work\n"
+    assert not (tmp_path / "paper_cubic.brdf").exists()
+    assert cli.main(["export", "--method", "schlick", "-o", str(tmp_path), "--force"]) == 0
+    assert export.is_generated(mine)
+
+
+def test_custom_export_options(tmp_path):
+    assert cli.main(["export", "--method", "paper_combined", "--coefficients", "literal",
+                     "--n", "40", "-o", str(tmp_path)]) == 0
+    bf = load_file(tmp_path / "paper_combined_literal_n40.brdf")
+    assert "n" not in {p.name for p in bf.parameters}
+    assert "n: fixed at 40.0" in bf.comments
+    assert cli.main(["export", "--method", "schlick", "--n-range", "2", "500",
+                     "--name", "mine", "-o", str(tmp_path)]) == 0
+    n = load_file(tmp_path / "mine.brdf").parameter("n")
+    assert (n.min, n.max, n.default) == (2.0, 500.0, 100.0)
+
+
+@pytest.mark.parametrize("args,match", [
+    (["export", "--method", "nope"], "invalid choice"),
+    (["export", "--method", "schlick", "--n-range", "5", "2"], "bad n range"),
+    (["export", "--method", "paper_cubic", "--n-range", "0.5", "2"], "start at 1"),
+    (["export", "--method", "paper_cubic", "--n-range", "1.5", "20"], "integer n bounds"),
+    (["export", "--method", "paper_cubic", "--coefficients", "literal"], "fixed n"),
+    (["export", "--coefficients", "table"], "need --method"),
+    (["export", "--method", "schlick", "--form", "paper"], "no 'paper' form"),
+    (["export", "-o", "/proc/definitely/not/writable"], "cannot"),
+    (["coefficients", "0.5"], "exponent n must be"),
+])
+def test_bad_options_one_line_exit_2(args, match):
+    r = run_cli(*args)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert match in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 or "usage:" in r.stderr
+
+
+def test_demo_writes_into_its_folder_and_prints_the_table(tmp_path):
+    out = tmp_path / "demo"
+    r = subprocess.run([sys.executable, "-m", "brdfexplorer_export", "demo", "-o", str(out)],
+                       capture_output=True, text=True, cwd=tmp_path, timeout=900)
+    assert r.returncode == 0, r.stderr
+    assert (out / "brdfs" / "paper_combined.brdf").exists()
+    assert "186.014264" in r.stdout  # a of the cubic at n = 25
