@@ -36,6 +36,11 @@ def add_commands(sub) -> None:
                    help="overwrite files that brdfx did not write")
     p.add_argument("--check", action="store_true",
                    help="write nothing; exit 1 if any file differs from what would be written")
+    p.add_argument("--auto", action="store_true",
+                   help="write only the cheapest method that meets --tolerance over "
+                   "--n-range (see brdfx select), with the smallest coefficient table")
+    from . import cli_bench
+    cli_bench.add_select_options(p, n_range=False)
     p.set_defaults(func=run_export)
 
     c = sub.add_parser("coefficients", help="print the paper's coefficients for some n")
@@ -85,7 +90,13 @@ def _stem(name: str, d: lobes.Delivery, argument) -> str:
 
 
 def run_export(args) -> int:
-    specs = selected_specs(args)
+    if args.auto:
+        from . import cli_bench
+        specs = cli_bench.auto_specs(args)
+    else:
+        from . import cli_bench
+        cli_bench.reject_select_options(args)
+        specs = selected_specs(args)
     if args.check:
         stale = export.check_specs(specs, args.output)
         for path in stale:

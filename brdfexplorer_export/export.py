@@ -106,6 +106,10 @@ def build(spec: ExportSpec) -> BrdfFile:
     for m in methods:
         if spec.delivery.form not in m.forms:
             raise BrdfxError(f"method {m.name} has no {spec.delivery.form!r} form")
+        if m.has_coefficients and spec.delivery.mode not in m.modes:
+            raise BrdfxError(f"method {m.name} has no {spec.delivery.mode} coefficients "
+                             f"(it has: {', '.join(m.modes)}); its coefficients are fitted, "
+                             "not in closed form")
     argument = spec.argument or methods[0].argument
     d = spec.delivery
     literal = d.mode == "literal" and any(m.has_coefficients for m in methods)

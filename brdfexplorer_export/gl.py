@@ -131,7 +131,9 @@ class GLProgram:
         names = [f"brdfx_in_{k}" for k in "LVNXY"]
         present = [n for n in names if n in self.program]
         fmt = " ".join("3f" if n in present else "12x" for n in names)
-        vao = ctx.vertex_array(self.program, [(vbo, fmt, *present)])
+        # a snippet that reads none of L, V, N, X, Y has no active inputs, and moderngl
+        # refuses a buffer binding without attributes: bind nothing then
+        vao = ctx.vertex_array(self.program, [(vbo, fmt, *present)] if present else [])
         try:
             vao.transform(out, vertices=count)
             result = np.frombuffer(out.read(), dtype=np.float32).reshape(*shape, 3)

@@ -21,6 +21,8 @@ equal terms is ever formed (tests check them against an exact rational solve).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 LN2 = float(np.log(2.0))
@@ -131,3 +133,64 @@ def schlick(c, n):
 def spherical_gaussian(c, n):
     n = np.asarray(n, dtype=np.float64)
     return np.exp(n * (_clamp(c) - 1.0))
+
+
+# ---- beyond the paper (issue 6): the octave-power lobe ----
+#
+# cos^n ~ max(P(u), 0)^m with u = n (1 - c) and m = 2^j, j = min(floor(log2 n), 3):
+# P is fitted to cos^(n/m), which for n >= 8 is close to exp(-u/8) and so smooth that
+# a cubic meets it to ~1e-6; raising to the 8th power costs three multiplies. The
+# table (tools/fit_octave_lobe.py) is interpolated linearly, per octave, in n below 8
+# (steps of 1/64 below n = 2, 1/16 above) and in y = 8/n above 8 (steps of 1/32, down
+# to y = 0: n = infinity).
+
+OCTAVE_REGIONS = (  # (n_lo, n_hi, squarings, first node, cells); z = (n - lo) * cells / (hi - lo)
+    (1.0, 2.0, 0, 0, 64),
+    (2.0, 4.0, 1, 65, 32),
+    (4.0, 8.0, 2, 98, 64),
+    (8.0, math.inf, 3, 163, 32),   # here z = (1 - 8/n) * 32
+)
+
+
+def octave_region(n):
+    """(squarings, node index, weight) per element of n (n clamped to >= 1)."""
+    n = np.maximum(np.asarray(n, dtype=np.float64), 1.0)
+    sq = np.zeros(n.shape, dtype=np.int64)
+    idx = np.zeros(n.shape, dtype=np.int64)
+    w = np.zeros(n.shape)
+    for lo, hi, squarings, first, cells in OCTAVE_REGIONS:
+        sel = (n >= lo) & (n < hi)
+        if math.isinf(hi):
+            z = (1.0 - 8.0 / np.where(sel, n, 8.0)) * cells
+        else:
+            z = (n - lo) * (cells / (hi - lo))
+        i = np.minimum(np.floor(z), cells - 1).astype(np.int64)
+        sq = np.where(sel, squarings, sq)
+        idx = np.where(sel, first + i, idx)
+        w = np.where(sel, z - i, w)
+    return sq, idx, w
+
+
+def octave_clamp(n):
+    """Where u stops growing: P's first zero or turning point comes later at every
+    node (the fitting tool asserts it), so the lobe stays non-increasing; below n = 8
+    P has none before c = 0 (u = n) and nothing is clamped."""
+    n = np.maximum(np.asarray(n, dtype=np.float64), 1.0)
+    return np.where(n < 8.0, n, np.minimum(0.84 * n, 22.5))
+
+
+def octave_coefficients(n):
+    """(squarings, [p1..p5]) of the octave-power lobe for n (interpolated as in GLSL)."""
+    from .octave_table import OCTAVE_TABLE
+    table = np.asarray(OCTAVE_TABLE, dtype=np.float64)
+    sq, idx, w = octave_region(n)
+    p = table[idx] * (1.0 - w)[..., None] + table[idx + 1] * w[..., None]
+    return sq, p
+
+
+def octave_power(c, n):
+    n = np.asarray(n, dtype=np.float64)
+    sq, p = octave_coefficients(n)
+    u = np.minimum(np.maximum(n, 1.0) * (1.0 - _clamp(c)), octave_clamp(n))
+    P = 1.0 + u * (p[..., 0] + u * (p[..., 1] + u * (p[..., 2] + u * (p[..., 3] + u * p[..., 4]))))
+    return np.maximum(P, 0.0) ** (2.0 ** sq)

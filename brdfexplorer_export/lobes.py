@@ -73,6 +73,7 @@ class Method:
     reference: Callable                   # float64 (c, n) -> what the GLSL computes
     glsl: Callable[["Method", Delivery], Glsl]
     has_coefficients: bool = False
+    modes: tuple[str, ...] = MODES        # coefficient deliveries it supports
     forms: tuple[str, ...] = ("stable",)
     argument: str = "NdotH"               # default lobe argument: NdotH (Blinn) or RdotV
     n_min: float = 0.0                    # valid n: n_min < n (or <= for paper methods)
@@ -216,6 +217,66 @@ def _glsl_combined(m: Method, d: Delivery) -> Glsl:
                               + _TAIL_T)
 
 
+def _octave_block(d: Delivery) -> tuple[str, str]:
+    """The octave-power coefficients: a table over per-octave nodes, or baked for one n."""
+    names = ("p1", "p2", "p3", "p4", "p5")
+    outs = ", ".join(f"out float {v}" for v in names) + ", out float ucap, out int sq"
+    if d.mode == "literal":
+        fname = f"brdfx_octave_n{glsl_float(d.n).replace('.', 'p')}"
+        sq, p = lobemath.octave_coefficients(float(d.n))
+        body = f"    // baked for n = {glsl_float(d.n)}; the argument n is not used\n"
+        body += "".join(f"    {v} = {glsl_float(x)};\n" for v, x in zip(names, p))
+        body += (f"    ucap = {glsl_float(lobemath.octave_clamp(float(d.n)))};\n"
+                 f"    sq = {int(sq)};\n")
+        return fname, f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
+    from .octave_table import OCTAVE_TABLE
+    table = np.asarray(OCTAVE_TABLE, dtype=np.float64)
+    first_cubic = lobemath.OCTAVE_REGIONS[1][3]
+    fname = "brdfx_octave_table"
+    # the lowest octave (quintic) and the others (cubic) in separate arrays, so that
+    # n >= 2 reads three arrays only
+    text = "".join(glsl_array(f"BRDFX_OCTAVE_Q{j + 1}", table[:first_cubic, j]) for j in range(5))
+    text += "".join(glsl_array(f"BRDFX_OCTAVE_C{j + 1}", table[first_cubic:, j]) for j in range(3))
+    lo, hi, _, _, cells = lobemath.OCTAVE_REGIONS[0]
+    body = ("    // nodes per octave (n < 8) and in y = 8/n (n >= 8, down to n = infinity),\n"
+            "    // linear interpolation between nodes; the lobe is P^(2^sq)\n"
+            "    float m = max(n, 1.0);\n    float z, w;\n    int i;\n"
+            f"    if (m < {glsl_float(hi)}) {{\n"
+            f"        z = (m - {glsl_float(lo)}) * {glsl_float(cells / (hi - lo))};\n"
+            f"        i = min(int(z), {cells - 1});\n        w = z - float(i);\n")
+    body += "".join(f"        {v} = mix(BRDFX_OCTAVE_Q{j + 1}[i], BRDFX_OCTAVE_Q{j + 1}[i + 1], w);\n"
+                    for j, v in enumerate(names))
+    body += "        ucap = m;\n        sq = 0;\n        return;\n    }\n    int first, cells;\n"
+    for k, (lo, hi, sq, first, cells) in enumerate(lobemath.OCTAVE_REGIONS[1:]):
+        if math.isinf(hi):
+            head, z = "    else {", f"(1.0 - {glsl_float(lo)} / m) * {glsl_float(cells)}"
+        else:
+            head = f"    {'if' if k == 0 else 'else if'} (m < {glsl_float(hi)}) {{"
+            z = f"(m - {glsl_float(lo)}) * {glsl_float(cells / (hi - lo))}"
+        body += (f"{head} z = {z}; first = {first - first_cubic}; cells = {cells}; "
+                 f"sq = {sq}; }}\n")
+    body += ("    i = min(int(z), cells - 1);\n    w = z - float(i);\n    i += first;\n")
+    body += "".join(f"    {v} = mix(BRDFX_OCTAVE_C{j + 1}[i], BRDFX_OCTAVE_C{j + 1}[i + 1], w);\n"
+                    for j, v in enumerate(names[:3]))
+    body += ("    p4 = 0.0;\n    p5 = 0.0;\n"
+             "    // past P's first zero or turning point (checked at every node by the\n"
+             "    // fitting tool) u stops growing, so the lobe stays non-increasing\n"
+             "    ucap = m < 8.0 ? m : min(0.84 * m, 22.5);\n")
+    return fname, text + f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
+
+
+def _glsl_octave(m: Method, d: Delivery) -> Glsl:
+    fname, block = _octave_block(d)
+    func = (f"float {m.function_name}(float c, float n)\n{{\n"
+            "    float p1, p2, p3, p4, p5, ucap;\n    int sq;\n"
+            f"    {fname}(n, p1, p2, p3, p4, p5, ucap, sq);\n"
+            "    float u = min(max(n, 1.0) * (1.0 - c), ucap);\n"
+            "    float p = max(1.0 + u * (p1 + u * (p2 + u * (p3 + u * (p4 + u * p5)))), 0.0);\n"
+            "    if (sq > 0)\n        p *= p;\n    if (sq > 1)\n        p *= p;\n"
+            "    if (sq > 2)\n        p *= p;\n    return p;\n}\n")
+    return Glsl(((fname, block),), func)
+
+
 def _simple(expr: str) -> Callable[[Method, Delivery], Glsl]:
     def emit(m: Method, d: Delivery) -> Glsl:
         return Glsl((), f"float {m.function_name}(float c, float n)\n{{\n"
@@ -247,6 +308,10 @@ METHODS: tuple[Method, ...] = (
     Method("spherical_gaussian", "spherical Gaussian: exp(n (c - 1)) as exp2",
            lobemath.spherical_gaussian,
            _simple(f"exp2(n * {_LOG2E} * (c - 1.0))"), cost_class="one exp2"),
+    Method("octave_power", "octave power: max(P(n (1 - c)), 0)^(2^j), P fitted per octave",
+           lobemath.octave_power, _glsl_octave, has_coefficients=True,
+           modes=("literal", "table"), n_min=1.0,
+           cost_class="5 fma + up to 3 squarings, no division"),
 )
 
 BY_NAME = {m.name: m for m in METHODS}

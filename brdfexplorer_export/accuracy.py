@@ -1,0 +1,286 @@
+"""Accuracy, measured: each variant's GLSL lobe run as compiled, against cos^n in float64.
+
+Evaluators (each returns the lobe f(c, n) for arrays c, n):
+
+- `GLLobe`: the variant's GLSL (exactly the blocks and function the exporter writes)
+  in a GLSL 4.30 compute shader on the GL device, float32, c and n rounded to float32;
+- `NumpyLobe`: the same GLSL through the project's NumPy GLSL evaluator (float32 or
+  float64), once `brdfexplorer_export.glsl.program` exists;
+- `ReferenceLobe`: the registry's float64 reference of the method (what the GLSL is
+  meant to compute), used for float64 when the NumPy evaluator is not available.
+
+Errors are always taken against `lobes.reference_exact(c, n)` = max(c, 0)^n in float64,
+at the very c and n the evaluator received (the float32-rounded values in float32).
+
+Error measures, per n (c = cos of the lobe angle, 0 <= c <= 1, q = 0.5^(1/n)):
+
+- `epicenter_max_rel`: max |f - c^n| / c^n over the epicenter, c^n >= 0.5 (c >= q);
+- `epicenter_max_abs`: max |f - c^n| there;
+- `lobe_max_abs`: max |f - c^n| over the whole lobe, 0 <= c <= 1;
+- `lobe_max_rel`: max relative error where c^n >= 0.5/255 (below half an 8-bit step a
+  relative error is invisible, and every approximation's is unbounded there);
+- `rms`: sqrt(integral over 0..1 of (f - c^n)^2 dc): the RMS over the hemisphere of
+  directions of the lobe axis (c uniform on [0, 1] for uniform directions);
+- `nonfinite`: NaN/inf count, `negative`: the most negative value (0 if none).
+
+The c grid adapts to n: dense in t = (1 - c)/(1 - q) over the epicenter (t <= 1) and
+the shoulder, plus a uniform grid over [0, 1], plus c = 0, q and 1.
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from . import lobes
+from .brdffile import BrdfFile
+from .errors import BrdfxError
+from .variants import Variant
+
+REPORT_N = (1.0, 10.0, 25.0, 100.0, 256.0, 1000.0, 10000.0)
+VISIBLE = 0.5 / 255.0
+METRICS = ("epicenter_max_rel", "epicenter_max_abs", "lobe_max_abs", "lobe_max_rel", "rms")
+
+
+def f32(x) -> np.ndarray:
+    """float32-rounded values, returned as float64."""
+    return np.asarray(x, dtype=np.float32).astype(np.float64)
+
+
+def n_grid(lo: float = 1.0, hi: float = 10000.0, *, quick: bool = False,
+           log_points: int = 64, fractional: bool = False) -> np.ndarray:
+    """Integers lo..min(hi, 256), a log grid above 256 (float32-exact values), the
+    REPORT_N inside the range; with fractional, also the midpoints of the integers."""
+    ints = np.arange(max(1.0, np.ceil(lo)), min(hi, 256.0) + 1.0)
+    if quick:
+        ints = ints[(ints <= 16) | (ints % 16 == 0)]
+    parts = [ints, [x for x in REPORT_N if lo <= x <= hi], [lo, hi]]
+    if hi > 256.0:
+        k = max(2, log_points // (4 if quick else 1))
+        g = np.geomspace(max(256.0, lo), hi, k)
+        parts.append(g)
+    if fractional:
+        mids = ints[:-1] + 0.5
+        if quick:
+            mids = mids[::4]
+        parts.append(mids[(mids >= lo) & (mids <= hi)])
+        parts.append(np.array([lo + 0.5 * (hi - lo) / 997.0]))  # a slider-like value
+    out = f32(np.concatenate([np.asarray(p, dtype=np.float64) for p in parts]))
+    out = out[(out >= f32(lo)) & (out <= f32(hi))]
+    return np.unique(out)
+
+
+def c_grid(n: float, *, quick: bool = False) -> np.ndarray:
+    """float32-representable c in [0, 1] adapted to the lobe width at exponent n."""
+    k = 128 if quick else 512
+    s = -np.expm1(-np.log(2.0) / n)
+    t_epi = np.linspace(0.0, 1.0, k)
+    t_far = np.geomspace(1.0, max(1.0 / s, 1.0 + 1e-9), k)
+    c = np.concatenate([1.0 - s * t_epi, 1.0 - s * t_far, np.linspace(0.0, 1.0, k),
+                        [0.0, 1.0, 1.0 - s]])
+    c = f32(np.clip(c, 0.0, 1.0))
+    q32 = np.float32(1.0 - s)
+    extra = [np.nextafter(q32, np.float32(0)), q32, np.nextafter(q32, np.float32(1))]
+    return np.unique(np.concatenate([c, f32(extra)]))
+
+
+_trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")
+
+
+def metrics(c: np.ndarray, f: np.ndarray, exact: np.ndarray) -> dict:
+    """The error measures of one n (c sorted ascending over [0, 1])."""
+    f = np.asarray(f, dtype=np.float64)
+    finite = np.isfinite(f)
+    err = np.where(finite, np.abs(f - exact), np.inf)
+    epi = exact >= 0.5
+    vis = exact >= VISIBLE
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        rel = err / exact
+    with np.errstate(over="ignore", invalid="ignore"):
+        sq = np.where(finite, (f - exact) ** 2, np.inf)
+    rms = float(np.sqrt(_trapezoid(sq, c))) if np.all(finite) else float("inf")
+    neg = f[finite & (f < 0.0)]
+    return {
+        "epicenter_max_rel": float(rel[epi].max()) if epi.any() else 0.0,
+        "epicenter_max_abs": float(err[epi].max()) if epi.any() else 0.0,
+        "lobe_max_abs": float(err.max()),
+        "lobe_max_rel": float(rel[vis].max()) if vis.any() else 0.0,
+        "rms": rms,
+        "nonfinite": int((~finite).sum()),
+        "negative": float(neg.min()) if neg.size else 0.0,
+    }
+
+
+# ---------------------------------------------------------------- evaluators
+
+_EVAL_HARNESS = """#version 430
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) readonly buffer BrdfxIn { vec2 brdfx_cn[]; };
+layout(std430, binding = 1) writeonly buffer BrdfxOut { float brdfx_f[]; };
+uniform uint brdfx_count;
+%(lobe)s
+void main()
+{
+    uint i = gl_GlobalInvocationID.x;
+    if (i < brdfx_count)
+        brdfx_f[i] = %(call)s(brdfx_cn[i].x, brdfx_cn[i].y);
+}
+"""
+
+
+class GLLobe:
+    """Variants' lobe functions compiled as GLSL 4.30 compute shaders (float32)."""
+    name = "gl"
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self._progs: dict[str, object] = {}
+
+    def program(self, glsl: str, function_name: str):
+        key = glsl + "\0" + function_name
+        if key not in self._progs:
+            src = _EVAL_HARNESS % {"lobe": glsl, "call": function_name}
+            try:
+                self._progs[key] = self.ctx.compute_shader(src)
+            except Exception as exc:
+                raise BrdfxError(f"GLSL compiler: {str(exc).strip()[:300]}") from None
+        return self._progs[key]
+
+    def run(self, glsl: str, function_name: str, c, n) -> np.ndarray:
+        c32 = np.asarray(c, dtype=np.float32).ravel()
+        n32 = np.broadcast_to(np.asarray(n, dtype=np.float32), np.shape(c)).ravel()
+        count = c32.size
+        if count == 0:
+            return np.zeros(np.shape(c), dtype=np.float32)
+        prog = self.program(glsl, function_name)
+        data = np.ascontiguousarray(np.stack([c32, n32], axis=1))
+        inp = self.ctx.buffer(data.tobytes())
+        out = self.ctx.buffer(reserve=count * 4)
+        try:
+            inp.bind_to_storage_buffer(0)
+            out.bind_to_storage_buffer(1)
+            prog["brdfx_count"].value = count
+            prog.run((count + 63) // 64)
+            res = np.frombuffer(out.read(), dtype=np.float32).copy()
+        finally:
+            inp.release()
+            out.release()
+        return res.reshape(np.shape(c))
+
+    def __call__(self, variant: Variant, c, n, precision: str = "float32") -> np.ndarray:
+        if precision != "float32":
+            raise BrdfxError(f"the GL backend computes in float32 only, not {precision}")
+        return self.run(variant.glsl(), variant.function_name, c, n)
+
+
+class NumpyLobe:
+    """The variant's GLSL through the project's NumPy GLSL evaluator (float32/float64).
+
+    The lobe is wrapped in a probe .brdf whose BRDF returns vec3(lobe(L.x, L.y)): c
+    and n travel in L, so the evaluator runs exactly the exported GLSL text."""
+    name = "numpy"
+
+    @staticmethod
+    @functools.lru_cache(maxsize=256)
+    def _program(glsl: str, function_name: str):
+        from .evaluation import open_brdf
+        shader = (glsl + "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n"
+                  f"    return vec3({function_name}(L.x, L.y), 0.0, 0.0);\n}}\n")
+        return open_brdf(BrdfFile(parameters=[], shader=shader), backend="numpy")
+
+    @classmethod
+    def probe(cls, glsl: str, function_name: str):
+        prog = cls._program(glsl, function_name)
+
+        def run(c, n, precision="float32"):
+            dt = np.float32 if precision == "float32" else np.float64
+            c = np.asarray(c, dtype=dt)
+            n = np.broadcast_to(np.asarray(n, dtype=dt), c.shape)
+            L = np.stack([c, n, np.zeros_like(c)], axis=-1)
+            return np.asarray(prog.evaluate(L, np.array([0.0, 0.0, 1.0], dtype=dt),
+                                            precision=precision))[..., 0]
+        return run
+
+    def __call__(self, variant: Variant, c, n, precision: str = "float32") -> np.ndarray:
+        return self.probe(variant.glsl(), variant.function_name)(c, n, precision)
+
+
+class ReferenceLobe:
+    """The registry's float64 reference of the method (ValueError outside its domain)."""
+    name = "reference"
+
+    def __call__(self, variant: Variant, c, n, precision: str = "float64") -> np.ndarray:
+        return np.asarray(variant.m.reference(np.asarray(c, dtype=np.float64),
+                                              np.asarray(n, dtype=np.float64)),
+                          dtype=np.float64)
+
+
+def numpy_evaluator_works() -> bool:
+    """True when the NumPy GLSL evaluator exists and evaluates a simple lobe."""
+    try:
+        v = Variant(next(m.name for m in lobes.METHODS if not m.has_coefficients))
+        out = NumpyLobe()(v, np.array([0.5]), np.array([2.0]), "float64")
+        return bool(np.all(np.isfinite(out)))
+    except Exception:
+        return False
+
+
+@functools.lru_cache(maxsize=1)
+def _numpy_ok() -> bool:
+    return numpy_evaluator_works()
+
+
+def float64_evaluator():
+    """The NumPy evaluator through the exported GLSL if it works, else the reference."""
+    return NumpyLobe() if _numpy_ok() else ReferenceLobe()
+
+
+# ---------------------------------------------------------------- sweeps
+
+def sweep(evaluate, variant: Variant, ns, precision: str, *, quick: bool = False,
+          chunk: int = 400_000) -> list[dict]:
+    """Error measures of the variant at each n (one evaluator call per chunk of n)."""
+    ns = [float(x) for x in ns]
+    grids = [c_grid(n, quick=quick) for n in ns]
+    out: list[dict] = []
+    i = 0
+    while i < len(ns):
+        j, size = i, 0
+        while j < len(ns) and (size == 0 or size + grids[j].size <= chunk):
+            size += grids[j].size
+            j += 1
+        c = np.concatenate(grids[i:j])
+        nn = np.concatenate([np.full(g.size, n) for g, n in zip(grids[i:j], ns[i:j])])
+        if precision == "float32":
+            c, nn = f32(c), f32(nn)
+        f = np.asarray(evaluate(variant, c, nn, precision), dtype=np.float64)
+        pos = 0
+        for g, n in zip(grids[i:j], ns[i:j]):
+            cc, ff = c[pos:pos + g.size], f[pos:pos + g.size]
+            n_eff = float(nn[pos])
+            row = metrics(cc, ff, lobes.reference_exact(cc, n_eff))
+            out.append({"n": n, "precision": precision, **row})
+            pos += g.size
+        i = j
+    return out
+
+
+def variant_ns(variant: Variant, ns) -> list[float]:
+    """The n of `ns` that the variant serves (a literal variant: its own n only)."""
+    return [float(n) for n in ns if variant.serves(n)]
+
+
+def errors_for(variant: Variant, gl_eval, f64_eval, ns, *, quick=False) -> list[dict]:
+    """float32 (as compiled on the GL device) and float64 errors over the served ns."""
+    ns = variant_ns(variant, ns)
+    rows = sweep(gl_eval, variant, ns, "float32", quick=quick)
+    try:
+        rows += sweep(f64_eval, variant, ns, "float64", quick=quick)
+    except ValueError:
+        pass
+    return rows
+
+
+def worst(rows, metric: str, precision: str = "float32", lo=-np.inf, hi=np.inf) -> float:
+    vals = [r[metric] for r in rows if r["precision"] == precision and lo <= r["n"] <= hi]
+    return max(vals) if vals else float("nan")

@@ -1,0 +1,419 @@
+"""Cost, measured on a real GLSL compiler: GLSL 4.30 compute shaders via moderngl.
+
+The method (every choice is there to measure throughput, not a compiler's cleverness):
+
+- every lane (invocation) does `iters` independent evaluations; the inputs c and n
+  vary per lane and per iteration (fract of irrational steps, seeded by a uniform that
+  changes every repeat), so nothing folds to a constant and no coefficient work can be
+  hoisted out of the loop (in a fragment shader every pixel pays it once);
+- every result is summed and the sum is written to a storage buffer (read back at the
+  end), so nothing is eliminated; n is summed too, in every program alike;
+- the same harness with an *empty lobe* (`return c;`) is timed in the same rounds and
+  subtracted, so the cost is that of the lobe alone (`cost_ns`, per evaluation);
+- one warm-up dispatch per program (the JIT compiles there), then `repeats` rounds in
+  which every program, `pow(c, n)` and the empty lobe run side by side, round-robin
+  (odd rounds in reverse order); in a round each program keeps the fastest of `inner`
+  back-to-back dispatches (interference from other work only ever adds time);
+  costs are medians over rounds of (program - empty lobe) in the same round, and
+  `cost_vs_pow` is the median over rounds of cost / cost of pow in that round: ratios
+  measured in one run, robust to a machine that other work slows down and speeds up.
+
+Two levels: the lobe function alone, f(c, n), and each exported .brdf whole (its
+BRDF(L, V, N, X, Y) over hemisphere samples, the file's uniforms at their defaults and
+n driven per evaluation), against an empty BRDF.
+"""
+from __future__ import annotations
+
+import re
+import statistics
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import export, gl
+from .brdffile import BrdfFile
+from .errors import BrdfxError
+from .variants import Variant
+
+BACKENDS = ("llvmpipe", "gpu", "numpy")
+SOFTWARE = ("llvmpipe", "softpipe", "swrast", "lavapipe")
+
+LOCAL_SIZE = 64
+
+_LOBE_HARNESS = """#version 430
+layout(local_size_x = %(local)d) in;
+layout(std430, binding = 0) writeonly buffer BrdfxOut { float brdfx_result[]; };
+uniform float brdfx_seed;
+uniform int brdfx_iters;
+uniform float brdfx_n_lo;
+uniform float brdfx_n_span;
+%(lobe)s
+void main()
+{
+    uint id = gl_GlobalInvocationID.x;
+    float c0 = fract(float(id) * 0.61803398 + brdfx_seed);
+    float u0 = fract(float(id) * 0.41421356 + 0.5 * brdfx_seed);
+    float acc = 0.0;
+    float nacc = 0.0;
+    for (int i = 0; i < brdfx_iters; ++i) {
+        float c = fract(c0 + float(i) * 0.01370615);
+        float n = brdfx_n_lo + brdfx_n_span * fract(u0 + float(i) * 0.00710678);
+        acc += %(call)s(c, n);
+        nacc += n;
+    }
+    brdfx_result[id] = acc + 1.0e-30 * nacc;
+}
+"""
+
+EMPTY_LOBE = "float brdfx_empty(float c, float n)\n{\n    return c;\n}\n"
+POW_LOBE = "float brdfx_pow(float c, float n)\n{\n    return pow(c, n);\n}\n"
+
+_FILE_HARNESS_TAIL = """
+void main()
+{
+    uint id = gl_GlobalInvocationID.x;
+    float a0 = fract(float(id) * 0.61803398 + brdfx_seed);
+    float b0 = fract(float(id) * 0.41421356 + 0.5 * brdfx_seed);
+    float e0 = fract(float(id) * 0.73205080 + 0.25 * brdfx_seed);
+    float f0 = fract(float(id) * 0.23606797 + 0.75 * brdfx_seed);
+    float u0 = fract(float(id) * 0.16227766 + 0.125 * brdfx_seed);
+    vec3 brdfx_N = vec3(0.0, 0.0, 1.0);
+    vec3 brdfx_X = vec3(1.0, 0.0, 0.0);
+    vec3 brdfx_Y = vec3(0.0, 1.0, 0.0);
+    vec3 acc = vec3(0.0);
+    float nacc = 0.0;
+    for (int i = 0; i < brdfx_iters; ++i) {
+        float fi = float(i);
+        vec3 L = normalize(vec3(2.0 * fract(a0 + fi * 0.01370615) - 1.0,
+                                2.0 * fract(b0 + fi * 0.02236067) - 1.0, 0.75));
+        vec3 V = normalize(vec3(2.0 * fract(e0 + fi * 0.03162277) - 1.0,
+                                2.0 * fract(f0 + fi * 0.01732050) - 1.0, 0.75));
+        float nn = brdfx_n_lo + brdfx_n_span * fract(u0 + fi * 0.00710678);
+        %(set_n)s
+        acc += BRDF(L, V, brdfx_N, brdfx_X, brdfx_Y);
+        nacc += nn;
+    }
+    brdfx_result[id] = acc.x + acc.y + acc.z + 1.0e-30 * nacc;
+}
+"""
+
+EMPTY_BRDF = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n    return L + V;\n}\n"
+
+
+# ---------------------------------------------------------------- the GL device
+
+def is_software(renderer: str) -> bool:
+    return any(s in renderer.lower() for s in SOFTWARE)
+
+
+def device_context(backend: str = "llvmpipe"):
+    """A GL 4.3+ context of the asked kind: llvmpipe (software) or a GPU.
+
+    The package's shared context (gl.context()) is used when it is of that kind;
+    otherwise the EGL devices are tried in turn. BrdfxError when none fits.
+    """
+    if backend not in ("llvmpipe", "gpu"):
+        raise BrdfxError(f"no GL device for backend {backend!r}")
+    want_software = backend == "llvmpipe"
+    try:
+        ctx = gl.context()
+    except gl.GLUnavailable as exc:
+        raise BrdfxError(f"backend {backend}: {exc}") from None
+    if is_software(ctx.info["GL_RENDERER"]) == want_software and ctx.version_code >= 430:
+        return ctx
+    found = _other_device(want_software)
+    if found is None:
+        raise BrdfxError(f"backend {backend}: no such EGL device here (the default "
+                         f"context is {ctx.info['GL_RENDERER']})")
+    return found
+
+
+_OTHER: dict[bool, object] = {}
+
+
+def _other_device(want_software: bool):
+    if want_software in _OTHER:
+        return _OTHER[want_software]
+    import moderngl
+    result = None
+    for index in range(8):
+        try:
+            ctx = moderngl.create_standalone_context(backend="egl", require=430,
+                                                     device_index=index)
+        except Exception:
+            continue
+        if is_software(ctx.info["GL_RENDERER"]) == want_software:
+            result = ctx
+            break
+        ctx.release()
+    _OTHER[want_software] = result
+    return result
+
+
+def renderer_of(ctx) -> str:
+    return f"{ctx.info['GL_RENDERER']} / {ctx.info['GL_VERSION']}"
+
+
+# ---------------------------------------------------------------- programs
+
+@dataclass
+class Program:
+    """One timed compute program: a label and the compiled shader."""
+    key: str
+    shader: object
+    n_range: tuple[float, float]
+    uniforms: dict = field(default_factory=dict)
+
+
+def lobe_source(lobe_glsl: str, function_name: str) -> str:
+    return _LOBE_HARNESS % {"local": LOCAL_SIZE, "lobe": lobe_glsl, "call": function_name}
+
+
+def _compile(ctx, source: str, what: str):
+    try:
+        return ctx.compute_shader(source)
+    except Exception as exc:
+        msg = str(exc).strip().splitlines()
+        raise BrdfxError(f"GLSL compiler ({what}): "
+                         f"{' '.join(msg[:3]) if msg else 'unknown error'}") from None
+
+
+def lobe_program(ctx, key: str, lobe_glsl: str, function_name: str,
+                 n_range=(1.0, 1000.0)) -> Program:
+    return Program(key, _compile(ctx, lobe_source(lobe_glsl, function_name), key),
+                   tuple(map(float, n_range)))
+
+
+def file_source(bf: BrdfFile) -> tuple[str, bool]:
+    """(compute shader for a whole .brdf, whether its n is driven per evaluation)."""
+    decl = bf.uniform_declarations()
+    has_n = any(p.name == "n" and p.kind == "float" for p in bf.parameters)
+    if has_n:
+        decl = re.sub(r"^uniform float n;\n", "float n;\n", decl, flags=re.M)
+    head = (f"#version 430\nlayout(local_size_x = {LOCAL_SIZE}) in;\n"
+            "layout(std430, binding = 0) writeonly buffer BrdfxOut "
+            "{ float brdfx_result[]; };\n"
+            "uniform float brdfx_seed;\nuniform int brdfx_iters;\n"
+            "uniform float brdfx_n_lo;\nuniform float brdfx_n_span;\n")
+    tail = _FILE_HARNESS_TAIL % {"set_n": "n = nn;" if has_n else ""}
+    return head + decl + bf.shader + tail, has_n
+
+
+def file_program(ctx, key: str, bf: BrdfFile, n_range=None, params=None) -> Program:
+    source, has_n = file_source(bf)
+    if n_range is None:
+        p = next((p for p in bf.parameters if p.name == "n"), None)
+        n_range = (p.min, p.max) if p is not None else (1.0, 1000.0)
+    uniforms = {}
+    values = dict(params or {})
+    for p in bf.parameters:
+        if p.name == "n" and has_n:
+            continue
+        v = values.get(p.name, p.default)
+        uniforms[p.name] = (bool(v) if p.kind == "bool" else
+                            tuple(float(x) for x in v) if p.kind == "color" else float(v))
+    return Program(key, _compile(ctx, source, key), tuple(map(float, n_range)), uniforms)
+
+
+def empty_file() -> BrdfFile:
+    return BrdfFile(parameters=[], shader=EMPTY_BRDF)
+
+
+# ---------------------------------------------------------------- timing
+
+@dataclass
+class Timing:
+    key: str
+    cost_ns: float                 # median over rounds of (t - t_empty) / evaluations
+    cost_vs_pow: float | None      # median over rounds of cost / cost_pow
+    raw_ms: float                  # median dispatch time, harness included
+    spread_ns: float               # (p75 - p25) of the per-round costs
+    rounds: list[float]            # the per-round costs, ns
+    checksum: float
+
+
+def _dispatch(ctx, prog: Program, buf, groups: int, iters: int, seed: float,
+              inner: int = 1) -> float:
+    sh = prog.shader
+    for name, value in prog.uniforms.items():
+        if name in sh:
+            sh[name].value = value
+    sh["brdfx_seed"].value = seed
+    sh["brdfx_iters"].value = iters
+    lo, hi = prog.n_range
+    if "brdfx_n_lo" in sh:
+        sh["brdfx_n_lo"].value = lo
+    if "brdfx_n_span" in sh:
+        sh["brdfx_n_span"].value = hi - lo
+    buf.bind_to_storage_buffer(0)
+    ctx.finish()
+    best = float("inf")
+    for _ in range(inner):
+        t0 = time.perf_counter()
+        sh.run(groups)
+        ctx.finish()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Program | None,
+                  *, groups: int = 128, iters: int | None = None, repeats: int = 7,
+                  target_ms: float = 15.0, inner: int = 3,
+                  progress=None) -> dict[str, Timing]:
+    """Time every program side by side; see the module docstring for the method.
+
+    iters None: calibrated so that pow (or the first program) takes about target_ms
+    above the empty harness. Returns Timing per key, the empty and pow programs included.
+    """
+    allp = [empty] + ([pow_prog] if pow_prog is not None else []) + list(programs)
+    keys = [p.key for p in allp]
+    if len(set(keys)) != len(keys):
+        raise ValueError("duplicate program keys")
+    count = groups * LOCAL_SIZE
+    buf = ctx.buffer(reserve=count * 4)
+    try:
+        if iters is None:
+            probe = pow_prog or programs[0]
+            iters = 16
+            for _ in range(6):
+                _dispatch(ctx, empty, buf, groups, iters, 0.1)
+                _dispatch(ctx, probe, buf, groups, iters, 0.1)
+                te = min(_dispatch(ctx, empty, buf, groups, iters, 0.2) for _ in range(2))
+                tp = min(_dispatch(ctx, probe, buf, groups, iters, 0.2) for _ in range(2))
+                extra = max(tp - te, 1e-5, 0.05 * tp)
+                if extra * 1e3 >= 0.5 * target_ms or iters >= 1 << 16:
+                    break
+                iters = int(min(1 << 16, max(iters * 2,
+                                             iters * target_ms / (extra * 1e3))))
+        for i, p in enumerate(allp):          # warm-up: JIT compile, caches
+            _dispatch(ctx, p, buf, groups, iters, 0.05)
+            if progress:
+                progress(f"warm-up {i + 1}/{len(allp)}: {p.key}")
+        raw = {k: [] for k in keys}
+        for r in range(repeats):
+            for j, p in enumerate(allp):
+                # odd rounds run backwards: a slow drift of the machine hits all alike
+                pp = allp[j] if r % 2 == 0 else allp[-1 - j]
+                raw[pp.key].append(_dispatch(ctx, pp, buf, groups, iters,
+                                             0.1 + 0.0137 * r + 0.001 * j, inner))
+            if progress:
+                progress(f"round {r + 1}/{repeats}")
+        evals = count * iters
+        per_round = {k: [(raw[k][r] - raw[empty.key][r]) / evals * 1e9
+                         for r in range(repeats)] for k in keys}
+        checks = {}
+        for p in allp:
+            _dispatch(ctx, p, buf, groups, iters, 0.3)
+            checks[p.key] = float(np.frombuffer(buf.read(), dtype=np.float32)
+                                  .astype(np.float64).sum())
+    finally:
+        buf.release()
+    out = {}
+    for k in keys:
+        rounds = per_round[k]
+        ratio = None
+        if pow_prog is not None:
+            pr = per_round[pow_prog.key]
+            ratios = [a / b for a, b in zip(rounds, pr) if b > 0]
+            ratio = statistics.median(ratios) if ratios else None
+        q = np.percentile(rounds, [25, 75])
+        out[k] = Timing(k, statistics.median(rounds), ratio,
+                        statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds,
+                        checks[k])
+    out["_iters"] = iters
+    return out
+
+
+# ---------------------------------------------------------------- the two levels
+
+def time_lobes(ctx, variants: list[Variant], *, extra: dict[str, tuple[str, str]] | None = None,
+               repeats: int = 7, target_ms: float = 15.0, groups: int = 128,
+               progress=None) -> tuple[dict[str, Timing], int]:
+    """Lobe-level cost of each variant (and of `extra` {key: (glsl, function)})."""
+    empty = lobe_program(ctx, "_empty", EMPTY_LOBE, "brdfx_empty")
+    pow_prog = lobe_program(ctx, "_pow", POW_LOBE, "brdfx_pow")
+    progs = [lobe_program(ctx, v.id, v.glsl(), v.function_name, v.cost_n_range())
+             for v in variants]
+    for key, (src, fn) in (extra or {}).items():
+        progs.append(lobe_program(ctx, key, src, fn))
+    res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
+                        target_ms=target_ms, progress=progress)
+    iters = res.pop("_iters")
+    return res, iters
+
+
+def time_files(ctx, variants: list[Variant], *, repeats: int = 7, target_ms: float = 15.0,
+               groups: int = 128, progress=None) -> tuple[dict[str, Timing], int]:
+    """Whole-file cost: each variant's exported .brdf, BRDF() over hemisphere samples.
+
+    The reference is BRDF Explorer's own model, pow in the same exported shading code
+    (the first registry method with baseline=True, else a pow-only file)."""
+    empty = file_program(ctx, "_empty", empty_file(), (1.0, 1000.0))
+    progs = []
+    for v in variants:
+        bf = export.build(v.spec())
+        progs.append(file_program(ctx, v.id, bf, v.cost_n_range(),
+                                  params={"divide_by_NdotL": False}))
+    pow_bf = _pow_file()
+    pow_prog = file_program(ctx, "_pow", pow_bf, (1.0, 1000.0),
+                            params={"divide_by_NdotL": False})
+    res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
+                        target_ms=target_ms, progress=progress)
+    iters = res.pop("_iters")
+    return res, iters
+
+
+def _pow_file() -> BrdfFile:
+    """The exported shading model with the lobe pow(c, n): the whole-file reference."""
+    from . import lobes
+    base = next((m for m in lobes.METHODS if getattr(m, "baseline", False)
+                 or (m.exact and m.argument == "NdotH")), None)
+    if base is None:
+        raise BrdfxError("the registry has no exact pow method to compare files with")
+    return export.build(export.ExportSpec("pow", (base.name,),
+                                          export.lobes.Delivery(n_range=(1.0, 1000.0))))
+
+
+# ---------------------------------------------------------------- NumPy evaluator
+
+def numpy_available() -> bool:
+    try:
+        from .glsl import program  # noqa: F401
+    except Exception:
+        return False
+    return True
+
+
+def time_numpy(variants: list[Variant], *, size: int = 1 << 16, repeats: int = 5,
+               progress=None) -> dict[str, Timing]:
+    """Cost of each variant's lobe in the NumPy GLSL evaluator (float32), same method:
+    empty-lobe probe subtracted, medians of interleaved rounds, ratio to pow."""
+    from . import accuracy
+    rng = np.random.default_rng(1)
+    c = rng.random(size).astype(np.float32)
+    n = (1.0 + 999.0 * rng.random(size)).astype(np.float32)
+    probes = {"_empty": accuracy.NumpyLobe.probe(EMPTY_LOBE, "brdfx_empty"),
+              "_pow": accuracy.NumpyLobe.probe(POW_LOBE, "brdfx_pow")}
+    for v in variants:
+        probes[v.id] = accuracy.NumpyLobe.probe(v.glsl(), v.function_name)
+    raw = {k: [] for k in probes}
+    for k, p in probes.items():
+        p(c, n, "float32")
+    for r in range(repeats):
+        for k, p in probes.items():
+            t0 = time.perf_counter()
+            p(c, n, "float32")
+            raw[k].append(time.perf_counter() - t0)
+        if progress:
+            progress(f"numpy round {r + 1}/{repeats}")
+    out = {}
+    for k in probes:
+        rounds = [(raw[k][r] - raw["_empty"][r]) / size * 1e9 for r in range(repeats)]
+        pr = [(raw["_pow"][r] - raw["_empty"][r]) / size * 1e9 for r in range(repeats)]
+        ratios = [a / b for a, b in zip(rounds, pr) if b > 0]
+        q = np.percentile(rounds, [25, 75])
+        out[k] = Timing(k, statistics.median(rounds),
+                        statistics.median(ratios) if ratios else None,
+                        statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds, 0.0)
+    return out

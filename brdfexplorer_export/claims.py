@@ -1,0 +1,226 @@
+"""`brdfx paper [--json]`: each quantitative claim of the paper, measured two ways.
+
+Measured by evaluating the exported files in float32 (what BRDF Explorer shows) and by
+the float64 references of the lobe registry, side by side, under a definition stated
+in full in every row (relative to what, which zone, which grid, which n). A claim the
+text leaves ambiguous (which quantity bounds the tail bands) is measured under both
+readings, one row each, the id suffixed with the reading's name. `holds` judges the
+float32 measurement; `holds_float64` the reference (they agree for every claim here).
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+import numpy as np
+
+from . import measure
+from .brdffile import atomic_write
+from .errors import BrdfxError
+
+PAPER_CUBIC_BOUND = 0.67       # percent, for all n in [1, 256] (Figure 3)
+PAPER_SCHLICK_RATIO = 17.0     # "more than 17 times"
+PAPER_BANDS = {"042_050": 1.0, "037_042": 3.0, "027_037": 10.0}   # percent
+_GRID = (f"n = every integer 1 .. 256; c: {measure.EPI_POINTS} points uniform on "
+         "[q, 1], q = 0.5^(1/n) (the epicenter, cos^n >= 0.5)")
+
+
+def add_command(sub) -> None:
+    p = sub.add_parser("paper", help="the paper's claims table: paper value, measured "
+                       "value (float32 file, float64 reference), holds",
+                       description="Measure each quantitative claim of the paper through "
+                       "the exported .brdf files (float32) and the float64 references.")
+    p.add_argument("--json", action="store_true", help="print a JSON list of claims")
+    p.add_argument("--brdfs", metavar="DIR",
+                   help="folder with the exported files (default: the project's brdfs/)")
+    p.add_argument("--backend", choices=("numpy", "gl"), default="numpy",
+                   help="evaluator of the files (default numpy)")
+    p.set_defaults(func=run_paper)
+
+
+def _claim(**kw) -> dict:
+    kw.setdefault("unit", "%")
+    return kw
+
+
+def compute(src: measure.Source) -> list[dict]:
+    """The claims as a list of dicts (the JSON schema of `brdfx paper --json`)."""
+    cubic = measure.epicenter_sweep(src, "paper_cubic")
+    schlick = measure.epicenter_sweep(src, "schlick")
+    bands = measure.band_sweep(src, "paper_rational")
+    out = []
+
+    i32, i64 = int(np.argmax(cubic.rel32)), int(np.argmax(cubic.rel64))
+    out.append(_claim(
+        id="cubic_max_rel_error_n1_256", figure="Figure 3",
+        claim="for all n in [1, 256] the maximum relative error of the cubic f is "
+              "<= 0.67 %",
+        comparison="<=", paper_value=PAPER_CUBIC_BOUND,
+        measured_value=100 * float(cubic.rel32[i32]),
+        measured_float64=100 * float(cubic.rel64[i64]),
+        at_n=float(cubic.ns[i32]), at_n_float64=float(cubic.ns[i64]),
+        holds=bool(100 * cubic.rel32.max() <= PAPER_CUBIC_BOUND),
+        holds_float64=bool(100 * cubic.rel64.max() <= PAPER_CUBIC_BOUND),
+        largest_n_holding=measure.largest_n_holding(cubic.ns, 100 * cubic.rel32,
+                                                    PAPER_CUBIC_BOUND),
+        largest_n_holding_float64=measure.largest_n_holding(cubic.ns, 100 * cubic.rel64,
+                                                            PAPER_CUBIC_BOUND),
+        definition="max over n of max over the epicenter of |f(c) - c^n| / c^n "
+                   f"(relative to the exact cos^n); {_GRID}; float32: paper_cubic.brdf "
+                   "evaluated at N.H = c (divide_by_NdotL off), float64: the registry's "
+                   "reference of paper_cubic",
+        files=["paper_cubic.brdf"]))
+
+    r32 = float(schlick.rel32.max() / cubic.rel32.max())
+    r64 = float(schlick.rel64.max() / cubic.rel64.max())
+    ok = cubic.ns >= 2           # at n = 1 both are exactly c: the ratio is 0/0
+    per_n = schlick.rel64[ok] / cubic.rel64[ok]
+    out.append(_claim(
+        id="schlick_ratio", figure="Figure 3", unit="x",
+        claim="on the same interval the cubic's maximum relative error is more than 17 "
+              "times smaller than Schlick's c / (n - n c + c)",
+        comparison=">", paper_value=PAPER_SCHLICK_RATIO,
+        measured_value=r32, measured_float64=r64,
+        min_ratio_per_n_float64=float(per_n.min()),
+        at_n_min_ratio=float(cubic.ns[ok][int(np.argmin(per_n))]),
+        schlick_max_rel_error=100 * float(schlick.rel32.max()),
+        cubic_max_rel_error=100 * float(cubic.rel32.max()),
+        holds=bool(r32 > PAPER_SCHLICK_RATIO),
+        holds_float64=bool(r64 > PAPER_SCHLICK_RATIO),
+        definition="(max over n of Schlick's max relative error in the epicenter) / "
+                   "(max over n of the cubic's), both relative to cos^n; "
+                   f"{_GRID}; float32: schlick.brdf and paper_cubic.brdf; the "
+                   "per-n ratio (n = 2 .. 256; n = 1 is 0/0) is also reported",
+        files=["schlick.brdf", "paper_cubic.brdf"]))
+
+    for band, (lo, hi) in measure.BANDS.items():
+        bound = PAPER_BANDS[band]
+        for reading in measure.READINGS:
+            s = bands[(band, reading)]
+            j = int(np.argmax(s.rel32))
+            by = "cos^n" if reading == "exact" else "g(c)"
+            out.append(_claim(
+                id=f"tail_band_{band}_{reading}", figure="Figure 5",
+                claim=f"the tail g = c / (a - b c) has maximum relative error below "
+                      f"{bound:g} % while {lo:g} < f < {hi:g}",
+                reading=reading, comparison="<", paper_value=bound,
+                measured_value=100 * float(s.rel32[j]),
+                measured_float64=100 * float(s.rel64.max()),
+                at_n=float(s.ns[j]),
+                at_n25=100 * float(s.rel32[24]), at_n25_float64=100 * float(s.rel64[24]),
+                holds=bool(100 * s.rel32.max() < bound),
+                holds_float64=bool(100 * s.rel64.max() < bound),
+                largest_n_holding=measure.largest_n_holding(s.ns, 100 * s.rel32, bound),
+                largest_n_holding_float64=measure.largest_n_holding(
+                    s.ns, 100 * s.rel64, bound),
+                definition=f"max over n of max over the band {lo:g} <= {by} <= {hi:g} "
+                           f"({reading} reading: the band is bounded by {by}) of "
+                           "|g(c) - c^n| / c^n (relative to the exact cos^n); n = every "
+                           f"integer 1 .. 256; c: {measure.BAND_POINTS} points uniform "
+                           "over the band, endpoints included; float32: "
+                           "paper_rational.brdf at N.H = c, float64: the registry's "
+                           "reference of paper_rational",
+                files=["paper_rational.brdf"]))
+    return out
+
+
+def _fmt(v, unit):
+    if v is None:
+        return "-"
+    return f"{v:.3f} {unit}" if unit == "%" else f"{v:.2f}{unit}"
+
+
+def format_table(rows, src: measure.Source | None = None) -> str:
+    head = (f"{'id':<30} {'figure':<9} {'paper':>10} {'float32 file':>13} "
+            f"{'float64 ref':>12} {'holds':>5}  {'holds up to n':>13}")
+    lines = []
+    if src is not None:
+        lines.append(f"the paper's claims, measured (files: {src.describe()}; "
+                     f"{src.backend} backend, float32, beside the float64 references)")
+    lines += [head, "-" * len(head)]
+    for r in rows:
+        u = r["unit"]
+        paper = f"{r['comparison']} {r['paper_value']:g}{' %' if u == '%' else u}"
+        upto = r.get("largest_n_holding", "n/a")
+        upto = "n/a" if upto == "n/a" else ("none" if upto is None else f"{upto:g}")
+        lines.append(f"{r['id']:<30} {r['figure']:<9} {paper:>10} "
+                     f"{_fmt(r['measured_value'], u):>13} "
+                     f"{_fmt(r['measured_float64'], u):>12} "
+                     f"{'yes' if r['holds'] else 'no':>5}  {upto:>13}")
+        lines.append(f"    claim: {r['claim']}")
+        extra = ""
+        if "at_n" in r:
+            extra = f"worst at n = {r['at_n']:g}"
+        if "at_n25" in r:
+            extra += f"; at n = 25 (Figure 5): {r['at_n25']:.3f} %"
+        if "min_ratio_per_n_float64" in r:
+            extra = (f"Schlick {r['schlick_max_rel_error']:.3f} % vs cubic "
+                     f"{r['cubic_max_rel_error']:.3f} %; smallest per-n ratio "
+                     f"{r['min_ratio_per_n_float64']:.2f}x at n = "
+                     f"{r['at_n_min_ratio']:g}")
+        if extra:
+            lines.append(f"    measured: {extra}")
+        lines.append(f"    definition: {r['definition']}")
+    return "\n".join(lines)
+
+
+def run_paper(args) -> int:
+    src = measure.source(args.brdfs, args.backend)
+    rows = _compute_or_explain(src)
+    if args.json:
+        json.dump(rows, sys.stdout, indent=1)
+        print()
+    else:
+        print(format_table(rows, src))
+    return 0
+
+
+def _compute_or_explain(src):
+    try:
+        return compute(src)
+    except ImportError as exc:
+        raise BrdfxError(f"the {src.backend} backend is not available ({exc}); try "
+                         "--backend gl") from None
+    except RuntimeError as exc:
+        raise BrdfxError(f"the {src.backend} backend is not available: {exc}") from None
+
+
+def _ours_json(path) -> bool:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, list) and all(isinstance(d, dict) and "id" in d and
+                                          "definition" in d for d in data)
+
+
+def _ours_text(path) -> bool:
+    try:
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            return fh.readline().startswith("the paper's claims, measured")
+    except OSError:
+        return False
+
+
+def demo_step(out_dir, args) -> list[str]:
+    """Write paper_claims.txt and paper_claims.json into the demo folder."""
+    folder = os.path.join(out_dir, "brdfs")
+    from .views import default_backend
+    backend = getattr(args, "backend", None) or default_backend()
+    src = measure.source(folder if os.path.isdir(folder) else None, backend)
+    rows = _compute_or_explain(src)
+    table = format_table(rows, src)
+    txt = os.path.join(out_dir, "paper_claims.txt")
+    js = os.path.join(out_dir, "paper_claims.json")
+    force = getattr(args, "force", False)
+    for path, ours in ((txt, _ours_text), (js, _ours_json)):
+        if os.path.exists(path) and not force and not ours(path):
+            raise BrdfxError("exists and was not written by brdfx; use --force to "
+                             "overwrite it", path)
+    atomic_write(txt, table + "\n")
+    atomic_write(js, json.dumps(rows, indent=1) + "\n")
+    held = sum(r["holds"] for r in rows)
+    return [f"paper's claims: {held} of {len(rows)} hold; table in {txt} and {js}:",
+            table]

@@ -1,0 +1,285 @@
+"""`brdfx polar|cartesian|sphere|lobe3d|figures|paper|check` and their demo steps."""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from . import params as P
+from . import plots, references, views
+from .brdffile import load_file
+from .errors import BrdfxError
+from .evaluation import BACKENDS
+
+
+# ---------------------------------------------------------------- shared options
+
+def add_backend(p) -> None:
+    p.add_argument("--backend", choices=BACKENDS, default="numpy",
+                   help="evaluator: numpy (the NumPy GLSL evaluator, default) or gl "
+                        "(a real GLSL compiler: Mesa llvmpipe or a GPU, float32 only)")
+
+
+def add_view_options(p, many: bool = True) -> None:
+    p.add_argument("files", nargs="+" if many else 1, metavar="FILE",
+                   help="analytic .brdf file(s)")
+    p.add_argument("--theta-in", type=float, default=45.0, metavar="DEG",
+                   help="incident theta in degrees (default 45)")
+    p.add_argument("--phi-in", type=float, default=45.0, metavar="DEG",
+                   help="incident phi in degrees (default 45)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a parameter in every file that has it (repeatable); "
+                        "bools 0/1, colours R,G,B")
+    p.add_argument("--precision", choices=("float32", "float64"), default="float32",
+                   help="evaluation precision (default float32, what BRDF Explorer "
+                        "computes; float64 needs --backend numpy)")
+    add_backend(p)
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="image file, .png/.svg/.pdf (default: ./<command>.png)")
+    p.add_argument("--force", action="store_true",
+                   help="overwrite OUT even if brdfx did not write it")
+
+
+def add_plot_options(p) -> None:
+    p.add_argument("--log", action="store_true", help="log plot: log10(b + 1)")
+    p.add_argument("--ndotl", action="store_true", help="multiply by N.L")
+    p.add_argument("--channel", choices=tuple(views.MASKS), default="lum",
+                   help="plotted value: luminance (0.3, 0.59, 0.11, default) or one "
+                        "channel")
+    p.add_argument("--reference", action="store_true",
+                   help="overlay the float64 reference of each generated file's "
+                        "method (dashed) and, for approximations, exact cos^n (dotted)")
+
+
+def add_commands(sub) -> None:
+    p = sub.add_parser("polar", help="BRDF Explorer's polar plot of one or more files",
+                       description="The polar lobe plot with BRDF Explorer's geometry: "
+                       "V sweeps the plane of incidence in 361 steps of 0.5 deg, the "
+                       "incident side on the left.")
+    add_view_options(p)
+    add_plot_options(p)
+    p.set_defaults(func=run_polar, command_name="polar")
+
+    p = sub.add_parser("cartesian", help="value against theta_V in the plane of incidence")
+    add_view_options(p)
+    add_plot_options(p)
+    p.add_argument("--phi-v", type=float, default=None, metavar="DEG",
+                   help="phi of the plotted plane (default: locked to --phi-in)")
+    p.set_defaults(func=run_cartesian, command_name="cartesian")
+
+    p = sub.add_parser("sphere", help="BRDF Explorer's lit sphere",
+                       description="An orthographic sphere seen from +z lit by a "
+                       "directional light from L: pixel = (BRDF * N.L * 2^exposure)^(1/gamma).")
+    add_view_options(p)
+    p.add_argument("--exposure", type=float, default=0.0, help="stops (default 0)")
+    p.add_argument("--gamma", type=float, default=2.2, help="display gamma (default 2.2)")
+    p.add_argument("--no-ndotl", action="store_true", help="do not multiply by N.L")
+    p.add_argument("--no-double-theta", action="store_true",
+                   help="light at theta_in, not 2 * theta_in (BRDF Explorer doubles it "
+                        "by default)")
+    p.add_argument("--size", type=int, default=256, help="pixels per side (default 256)")
+    p.set_defaults(func=run_sphere, command_name="sphere")
+
+    p = sub.add_parser("lobe3d", help="the lobe over the hemisphere as a 3D surface")
+    add_view_options(p)
+    p.add_argument("--log", action="store_true", help="log plot: log10(b + 1)")
+    p.add_argument("--ndotl", action="store_true", help="multiply by N.L")
+    p.add_argument("--channel", choices=tuple(views.MASKS), default="lum")
+    p.set_defaults(func=run_lobe3d, command_name="lobe3d")
+
+    from . import checks, claims, figures
+    figures.add_command(sub)
+    claims.add_command(sub)
+    checks.add_command(sub)
+
+
+# ---------------------------------------------------------------- loading
+
+def load_programs(paths, backend: str):
+    """[(path, BrdfFile, program)]; BrdfxError (exit 2) for a bad file or backend."""
+    out = []
+    for path in paths:
+        bf = load_file(path)
+        out.append((path, bf, open_program(path, backend)))
+    return out
+
+
+def open_program(path, backend: str):
+    try:
+        return views.open_program(path, backend)
+    except ImportError as exc:
+        raise BrdfxError(f"the {backend} backend is not available ({exc}); try "
+                         f"--backend {'gl' if backend == 'numpy' else 'numpy'}",
+                         os.fspath(path)) from None
+    except RuntimeError as exc:   # gl.GLUnavailable
+        raise BrdfxError(f"the {backend} backend is not available: {exc}",
+                         os.fspath(path)) from None
+
+
+def check_precision(args) -> None:
+    if args.precision == "float64" and args.backend == "gl":
+        raise BrdfxError("--precision float64 needs --backend numpy (GLSL computes in "
+                         "float32)")
+
+
+def prepare(args):
+    """Validate options and the output path, load files, apply --param."""
+    check_precision(args)
+    if not (0.0 <= args.theta_in <= 90.0):
+        raise BrdfxError(f"--theta-in {args.theta_in:g}: must be 0 .. 90 degrees")
+    out = args.output or f"{args.command_name}.png"
+    plots.check_output(out, args.force)
+    assignments = P.parse_assignments(args.param)
+    loaded = load_programs(args.files, args.backend)
+    settings = P.settings_for([bf for _, bf, _ in loaded], assignments)
+    return out, loaded, settings
+
+
+def label_of(path, settings: dict, all_settings) -> str:
+    name = os.path.basename(os.fspath(path))
+    if len({P.describe(s) for s in all_settings}) > 1 and settings:
+        name += f" ({P.describe(settings)})"
+    return name
+
+
+def options_text(args) -> str:
+    parts = [f"theta_in={args.theta_in:g}", f"phi_in={args.phi_in:g}"]
+    for flag in ("log", "ndotl"):
+        if getattr(args, flag, False):
+            parts.append(flag)
+    if getattr(args, "channel", "lum") != "lum":
+        parts.append(f"channel={args.channel}")
+    common = {P.describe(s) for s in getattr(args, "_settings", [])}
+    if len(common) == 1 and next(iter(common)):
+        parts.append(next(iter(common)))
+    return ", ".join(parts) + f"; {args.backend} {args.precision}"
+
+
+def _reference_series(kind, path, bf, settings, curve, args, i):
+    """Dashed float64 reference and dotted exact lobe for a generated file."""
+    fm = references.file_method(bf)
+    if fm is None:
+        return []
+    out = []
+    L = np.broadcast_to(curve.L, curve.V.shape)
+    ref = references.reference_brdf(fm, bf, settings, L, curve.V)
+    if ref is None:
+        return []
+    b = views.plotted_value(ref, curve.L, args.channel, args.ndotl, args.log)
+    name = os.path.basename(os.fspath(path))
+    out.append((b, dict(color=plots.color(i), style="--", width=1.0,
+                        label=f"{name}: float64 reference")))
+    p = references.defaults(bf)
+    p.update(settings)
+    shown = fm.shown(p)
+    if shown is not None and not shown.exact:
+        from . import lobes
+        ex = references.reference_brdf(fm, bf, settings, L, curve.V,
+                                       lobe_fn=lobes.reference_exact)
+        bx = views.plotted_value(ex, curve.L, args.channel, args.ndotl, args.log)
+        out.append((bx, dict(color="black", style=":", width=1.2,
+                             label=f"{name}: exact cos^n")))
+    return out
+
+
+# ---------------------------------------------------------------- commands
+
+def run_polar(args) -> int:
+    out, loaded, settings = prepare(args)
+    args._settings = settings
+    series = []
+    for i, ((path, bf, prog), s) in enumerate(zip(loaded, settings)):
+        c = views.polar_curve(prog, args.theta_in, args.phi_in, s, args.channel,
+                              args.ndotl, args.log, args.precision)
+        series.append(dict(xy=c.xy, label=label_of(path, s, settings), color=plots.color(i)))
+        if args.reference:
+            for b, style in _reference_series("polar", path, bf, s, c, args, i):
+                xy = np.stack([b * np.cos(c.angle), b * np.sin(c.angle)], -1)
+                series.append(dict(xy=xy, **style))
+    fig = plots.new_figure(7.5, 4.8)
+    ax = fig.add_axes([0.02, 0.02, 0.96, 0.9])
+    plots.polar_axes(ax, series, args.theta_in, "polar plot: " + options_text(args),
+                     log=args.log)
+    print(f"wrote {plots.save(fig, out, args.force)}")
+    return 0
+
+
+def run_cartesian(args) -> int:
+    out, loaded, settings = prepare(args)
+    args._settings = settings
+    series = []
+    x = np.degrees(views.cartesian_thetas())
+    for i, ((path, bf, prog), s) in enumerate(zip(loaded, settings)):
+        c = views.cartesian_curve(prog, args.theta_in, args.phi_in, args.phi_v, s,
+                                  args.channel, args.ndotl, args.log, args.precision)
+        series.append(dict(x=x, y=c.b, label=label_of(path, s, settings),
+                           color=plots.color(i)))
+        if args.reference:
+            for b, style in _reference_series("cartesian", path, bf, s, c, args, i):
+                series.append(dict(x=x, y=b, **style))
+    fig = plots.new_figure(7.5, 4.5)
+    ax = fig.add_subplot(111)
+    ylabel = ("log10(b + 1)" if args.log else "b") + (" * N.L" if args.ndotl else "")
+    phi_v = args.phi_in if args.phi_v is None else args.phi_v
+    plots.cartesian_axes(ax, series, args.theta_in, ylabel,
+                         f"cartesian plot (phi_V={phi_v:g}): " + options_text(args))
+    fig.tight_layout()
+    print(f"wrote {plots.save(fig, out, args.force)}")
+    return 0
+
+
+def run_sphere(args) -> int:
+    out, loaded, settings = prepare(args)
+    args._settings = settings
+    if not 8 <= args.size <= 4096:
+        raise BrdfxError(f"--size {args.size}: must be 8 .. 4096")
+    if args.gamma <= 0:
+        raise BrdfxError(f"--gamma {args.gamma:g}: must be > 0")
+    k = len(loaded)
+    fig = plots.new_figure(2.8 * k + 0.4, 3.3)
+    for i, ((path, bf, prog), s) in enumerate(zip(loaded, settings)):
+        sph = views.sphere_image(prog, args.theta_in, args.phi_in, s, args.size,
+                                 args.exposure, args.gamma, 1.0, not args.no_ndotl,
+                                 not args.no_double_theta, args.precision)
+        ax = fig.add_subplot(1, k, i + 1)
+        plots.sphere_axes(ax, sph.image, label_of(path, s, settings))
+        if sph.nonfinite:
+            print(f"note: {path}: {sph.nonfinite} pixels have a non-finite BRDF value "
+                  "(drawn black)")
+    light = args.theta_in * (1 if args.no_double_theta else 2)
+    fig.suptitle(f"lit sphere: light theta={light:g} phi={args.phi_in:g}, exposure "
+                 f"{args.exposure:g}, gamma {args.gamma:g}"
+                 + ("" if args.no_ndotl else ", * N.L") + f"; {args.backend}", fontsize=8)
+    fig.tight_layout()
+    print(f"wrote {plots.save(fig, out, args.force)}")
+    return 0
+
+
+def run_lobe3d(args) -> int:
+    out, loaded, settings = prepare(args)
+    args._settings = settings
+    surfaces = []
+    L = None
+    for i, ((path, bf, prog), s) in enumerate(zip(loaded, settings)):
+        pts, _, L = views.lobe3d_surface(prog, args.theta_in, args.phi_in, s,
+                                         args.channel, args.ndotl, args.log,
+                                         precision=args.precision)
+        surfaces.append(dict(points=pts, label=label_of(path, s, settings),
+                             color=plots.color(i)))
+    fig = plots.new_figure(7.0, 5.0)
+    ax = fig.add_subplot(111, projection="3d")
+    plots.lobe3d_axes(ax, surfaces, L, "3D lobe: " + options_text(args))
+    print(f"wrote {plots.save(fig, out, args.force)}")
+    return 0
+
+
+# ---------------------------------------------------------------- demo steps
+
+def demo_figures(out_dir, args) -> list[str]:
+    from . import figures
+    return figures.demo_step(out_dir, args)
+
+
+def demo_claims(out_dir, args) -> list[str]:
+    from . import claims
+    return claims.demo_step(out_dir, args)

@@ -1,0 +1,292 @@
+"""`brdfx figures -o DIR`: the paper's Figures 2-5 and a Figure 6 panel, regenerated.
+
+Each curve is the exported .brdf file evaluated in float32 (solid) with the float64
+reference of the same method drawn over it (thin dashed); x is the angle between N and
+H in degrees (c = cos x). Every figure carries a caption line with the numbers it shows,
+and `figures()` returns those lines.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from . import lobemath, lobes, measure, plots, references, views
+from .errors import BrdfxError
+
+N_FIG = 25.0
+THETA_IN = 45.0
+X_DEG = np.linspace(0.0, 90.0, 1801)
+NAMES = ("figure2_cubic_n25", "figure3_cubic_error_vs_n", "figure4_cubic_artifact",
+         "figure5_f_and_g_n25", "figure6_gg_in_brdf_explorer")
+
+
+def add_command(sub) -> None:
+    p = sub.add_parser("figures", help="the paper's Figures 2-6 regenerated from the "
+                       "exported files", description="Write the paper's Figures 2, 3, 4, "
+                       "5 and a Figure 6 panel into DIR, from the exported .brdf files.")
+    p.add_argument("-o", "--output", default="figures", metavar="DIR",
+                   help="output folder (default ./figures); created if missing")
+    p.add_argument("--format", choices=("png", "svg", "pdf"), default="png")
+    p.add_argument("--brdfs", metavar="DIR",
+                   help="folder with the exported files (default: the project's brdfs/)")
+    p.add_argument("--backend", choices=("numpy", "gl"), default="numpy")
+    p.add_argument("--force", action="store_true",
+                   help="overwrite files there that brdfx did not write")
+    p.set_defaults(func=run_figures)
+
+
+def _axes_lobe(ax, title):
+    ax.set_xlim(0, 90)
+    ax.set_xlabel("x = angle between N and H (degrees)")
+    ax.set_ylabel("value")
+    ax.grid(alpha=0.3)
+    ax.set_title(title, fontsize=9)
+
+
+def _t_deg(n):
+    q, _ = lobemath.half_point(n)
+    return float(np.degrees(np.arccos(q)))
+
+
+def figure2(src, path, force):
+    c = np.cos(np.radians(X_DEG))
+    f32, f64 = measure.lobe_curve(src, "paper_cubic", N_FIG, c)
+    exact = lobes.reference_exact(c, N_FIG)
+    t = _t_deg(N_FIG)
+    epi = X_DEG <= t
+    rel = np.max(np.abs(f32[epi] - exact[epi]) / exact[epi])
+    tail = ~epi
+    jmax = int(np.argmax(f32[tail]))
+    top, x_top = float(f32[tail][jmax]), float(X_DEG[tail][jmax])
+    rising = X_DEG[tail][np.argmax(np.diff(f32[tail]) > 0)]
+    fig = plots.new_figure(7, 4.6)
+    ax = fig.add_axes([0.1, 0.2, 0.86, 0.72])
+    ax.axvspan(t, 90, color="0.93", zorder=0)
+    ax.plot(X_DEG, exact, color="black", lw=2, label=f"cos^n x, n = {N_FIG:g}")
+    ax.plot(X_DEG, f32, color=plots.color(0), lw=1.6,
+            label="cubic f: paper_cubic.brdf (float32)")
+    ax.plot(X_DEG, f64, color="white", lw=0.6, ls="--", label="cubic f: float64 reference")
+    ax.axvline(t, color="0.4", lw=0.8, ls=":")
+    ax.axhline(0.5, color="0.4", lw=0.8, ls=":")
+    ax.axhline(0, color="black", lw=0.6)
+    ax.set_ylim(-0.05, 1.6)
+    ax.text(t + 1, 1.0, f"t = {t:.2f} deg\n(cos^n = 0.5)", fontsize=8)
+    ax.annotate(f"f rises to {top:.1f}\nat x = {x_top:.1f} deg", xy=(min(x_top, 40), 1.58),
+                xytext=(48, 1.2), fontsize=8, arrowprops=dict(arrowstyle="->", lw=0.8))
+    ax.text(70, 0.55, "attenuation zone", fontsize=8, color="0.35", ha="center")
+    _axes_lobe(ax, "Figure 2: the cubic approximation of cos^n x for n = 25")
+    ax.legend(fontsize=8, loc="upper right")
+    caption = (f"Figure 2 (n = 25): epicenter x <= t = {t:.2f} deg, max relative error "
+               f"{100 * rel:.3f} %; beyond t the cubic turns upward at x = {rising:.1f} deg "
+               f"and rises to {top:.2f} at x = {x_top:.1f} deg (cos^n there: "
+               f"{exact[tail][jmax]:.1e})")
+    plots.footer(fig, caption)
+    plots.save(fig, path, force)
+    return caption
+
+
+def figure3(src, path, force):
+    s = measure.epicenter_sweep(src, "paper_cubic")
+    bound = 0.67
+    upto32 = measure.largest_n_holding(s.ns, 100 * s.rel32, bound)
+    fig = plots.new_figure(7, 6)
+    ax1 = fig.add_axes([0.11, 0.57, 0.85, 0.36])
+    ax2 = fig.add_axes([0.11, 0.13, 0.85, 0.34])
+    ax1.plot(s.ns, 100 * s.rel32, color=plots.color(0), lw=1.6,
+             label="paper_cubic.brdf (float32)")
+    ax1.plot(s.ns, 100 * s.rel64, color="black", lw=0.8, ls="--", label="float64 reference")
+    ax1.axhline(bound, color="0.4", ls=":", lw=1, label="paper: 0.67 %")
+    ax1.set_ylabel("max relative error (%)")
+    ax1.set_title("Figure 3: maximum relative and absolute error of the cubic in the "
+                  "epicenter (cos^n >= 0.5)", fontsize=9)
+    ax1.legend(fontsize=8, loc="lower right")
+    ax2.plot(s.ns, s.abs32, color=plots.color(1), lw=1.6, label="paper_cubic.brdf (float32)")
+    ax2.plot(s.ns, s.abs64, color="black", lw=0.8, ls="--", label="float64 reference")
+    ax2.axhline(1 / 255, color="0.4", ls=":", lw=1, label="1/255")
+    ax2.set_ylabel("max absolute error")
+    ax2.set_xlabel("n")
+    ax2.legend(fontsize=8, loc="lower right")
+    for ax in (ax1, ax2):
+        ax.set_xlim(1, 256)
+        ax.grid(alpha=0.3)
+    i = int(np.argmax(s.rel32))
+    caption = (f"Figure 3 (n = 1 .. 256): max relative error {100 * s.rel32[i]:.3f} % "
+               f"(float64 {100 * s.rel64.max():.3f} %) at n = {s.ns[i]:g}; <= 0.67 % only "
+               f"up to n = {upto32:g}; max absolute error {s.abs32.max():.4f} "
+               f"(float64 {s.abs64.max():.4f})")
+    plots.footer(fig, caption)
+    plots.save(fig, path, force)
+    return caption
+
+
+def _polar_series(src, stems, params, theta_in=THETA_IN):
+    series, curves = [], []
+    for i, stem in enumerate(stems):
+        bf, prog = src.file(stem)
+        p = {k: v for k, v in params.items() if any(q.name == k for q in bf.parameters)}
+        c = views.polar_curve(prog, theta_in, 45.0, p)
+        series.append(dict(xy=c.xy, label=f"{stem}.brdf", color=plots.color(i)))
+        curves.append(c)
+    return series, curves
+
+
+N_DIP = 2.59      # where the exact cubic's dip below zero is deepest (2 < n < 3)
+
+
+def figure4(src, path, force):
+    c = np.cos(np.radians(X_DEG))
+    fig = plots.new_figure(12, 4.4)
+    # (a) n = 25: far below the inflection point the cubic rises again
+    ax = fig.add_axes([0.05, 0.2, 0.28, 0.68])
+    f32, f64 = measure.lobe_curve(src, "paper_cubic", N_FIG, c)
+    ex = lobes.reference_exact(c, N_FIG)
+    j = int(np.argmax(f32))
+    ax.plot(X_DEG, ex, color="black", lw=2, label="cos^n x")
+    ax.plot(X_DEG, f32, color=plots.color(0), lw=1.6, label="f: paper_cubic.brdf")
+    ax.plot(X_DEG, f64, color="white", lw=0.6, ls="--")
+    ax.axvline(_t_deg(N_FIG), color="0.4", lw=0.8, ls=":")
+    _axes_lobe(ax, f"(a) n = {N_FIG:g}: f below t rises to {f32[j]:.1f}")
+    ax.legend(fontsize=8, loc="upper right")
+    # (b) 2 < n < 3: the exact cubic dips below zero; the table file interpolates
+    ax = fig.add_axes([0.39, 0.2, 0.27, 0.68])
+    d32, d64 = measure.lobe_curve(src, "paper_cubic", N_DIP, c)
+    exd = lobes.reference_exact(c, N_DIP)
+    k64, k32 = int(np.argmin(d64)), int(np.argmin(d32))
+    ax.fill_between(X_DEG, -1, 0, color="#fde0dd", zorder=0)
+    ax.plot(X_DEG, exd, color="black", lw=2, label="cos^n x")
+    ax.plot(X_DEG, d64, color=plots.color(1), lw=1.6, label="f: float64 reference")
+    ax.plot(X_DEG, d32, color=plots.color(0), lw=1.2, ls="--",
+            label="f: paper_cubic.brdf (table, interpolated)")
+    ax.axhline(0, color="black", lw=0.6)
+    ax.set_ylim(-0.01, 0.06)
+    ax.set_xlim(60, 90)
+    ax.set_xlabel("x (degrees)")
+    ax.grid(alpha=0.3)
+    ax.set_title(f"(b) n = {N_DIP:g}: f dips to {d64[k64]:.4f}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    # (c) what BRDF Explorer's polar plot shows at n = 25
+    series, curves = _polar_series(src, ("paper_cubic", "blinn_phong"), {"n": N_FIG})
+    ax2 = fig.add_axes([0.69, 0.2, 0.30, 0.68])
+    plots.polar_axes(ax2, series, THETA_IN, "(c) polar plot, n = 25, theta_in = 45 "
+                     "(file defaults)")
+    caption = (f"Figure 4: below t the cubic is unusable: at n = {N_FIG:g} it rises to "
+               f"{f32[j]:.2f} at x = {X_DEG[j]:.1f} deg (cos^n: {ex[j]:.1e}); for 2 < n < 3 "
+               f"it goes negative (float64 min {d64[k64]:.4f} at x = {X_DEG[k64]:.1f} deg, "
+               f"n = {N_DIP:g}; the table file, interpolating n, gives {d32[k32]:.4f}); the "
+               f"polar lobe of paper_cubic.brdf at n = 25 peaks at {curves[0].b.max():.2f} "
+               f"vs {curves[1].b.max():.2f} exact")
+    plots.footer(fig, caption)
+    plots.save(fig, path, force)
+    return caption
+
+
+def figure5(src, path, force):
+    c = np.cos(np.radians(X_DEG))
+    n = N_FIG
+    f32, _ = measure.lobe_curve(src, "paper_cubic", n, c)
+    g32, _ = measure.lobe_curve(src, "paper_rational", n, c)
+    gg32, gg64 = measure.lobe_curve(src, "paper_combined", n, c)
+    exact = lobes.reference_exact(c, n)
+    t = _t_deg(n)
+    epi = X_DEG <= t
+    fig = plots.new_figure(7, 4.6)
+    ax = fig.add_axes([0.1, 0.2, 0.86, 0.72])
+    ax.axvspan(t, 90, color="0.93", zorder=0)
+    ax.plot(X_DEG, exact, color="black", lw=2.2, label="cos^n x")
+    ax.plot(X_DEG[epi], f32[epi], color=plots.color(0), lw=1.6, label="f (cubic), epicenter")
+    ax.plot(X_DEG[~epi], f32[~epi], color=plots.color(0), lw=0.8, ls="--")
+    ax.plot(X_DEG[~epi], g32[~epi], color=plots.color(1), lw=1.6, label="g = c / (a - b c), tail")
+    ax.plot(X_DEG[epi], g32[epi], color=plots.color(1), lw=0.8, ls="--")
+    ax.plot(X_DEG, gg32, color=plots.color(2), lw=0.9, ls=(0, (1, 2)),
+            label="gg: paper_combined.brdf")
+    ax.axvline(t, color="0.4", lw=0.8, ls=":")
+    ax.axhline(0, color="black", lw=0.6)
+    ax.set_ylim(-0.1, 1.02)
+    _axes_lobe(ax, "Figure 5: f and g for n = 25 (solid where each is used)")
+    ax.legend(fontsize=8, loc="upper right")
+    bands = measure.band_sweep(src, "paper_rational")
+    rel_f = np.max(np.abs(f32[epi] - exact[epi]) / exact[epi])
+    band_txt = ", ".join(f"{lo:g}..{hi:g}: {100 * bands[(b, 'exact')].rel32[24]:.2f} %"
+                         for b, (lo, hi) in measure.BANDS.items())
+    caption = (f"Figure 5 (n = 25): f max rel. error {100 * rel_f:.3f} % (epicenter); g max "
+               f"rel. error in cos^n bands {band_txt}; gg max abs. error over the lobe "
+               f"{np.max(np.abs(gg32 - exact)):.4f} (float64 {np.max(np.abs(gg64 - exact)):.4f})")
+    plots.footer(fig, caption)
+    plots.save(fig, path, force)
+    return caption
+
+
+def figure6(src, path, force):
+    stems = ("paper_combined", "blinn_phong")
+    params = {"n": N_FIG}
+    series, curves = _polar_series(src, stems, params)
+    fig = plots.new_figure(11, 4.6)
+    ax = fig.add_axes([0.01, 0.16, 0.42, 0.74])
+    plots.polar_axes(ax, series, THETA_IN, "polar plot: n = 25, theta_in = phi_in = 45, "
+                     "file defaults (divide_by_NdotL on)")
+    images = []
+    for i, stem in enumerate(stems):
+        bf, prog = src.file(stem)
+        img, _, inside = views.sphere_image(prog, THETA_IN, 45.0, params, size=200)
+        images.append(img)
+        a = fig.add_axes([0.44 + 0.185 * i, 0.2, 0.18, 0.66])
+        plots.sphere_axes(a, img, f"{stem}.brdf")
+    diff = np.abs(images[0] - images[1])
+    d8 = np.abs(np.round(images[0] * 255) - np.round(images[1] * 255)).max()
+    a = fig.add_axes([0.44 + 0.185 * 2, 0.2, 0.18, 0.66])
+    scale = max(diff.max(), 1e-6)
+    plots.sphere_axes(a, np.clip(diff / scale, 0, 1), f"|difference| x {1 / scale:.0f}")
+    fig.text(0.72, 0.88, "lit sphere (BRDF Explorer defaults: double theta, * N.L, "
+             "gamma 2.2)", ha="center", fontsize=8)
+    db = np.max(np.abs(curves[0].b - curves[1].b))
+    peak = float(np.max(curves[1].b))
+    caption = (f"Figure 6 panel: gg vs exact Blinn-Phong, n = 25, theta_in = 45: polar max "
+               f"|difference| {db:.4f} (peak {peak:.4f}, {100 * db / peak:.2f} %); lit "
+               f"sphere max pixel difference {d8:.0f}/255")
+    plots.footer(fig, caption)
+    plots.save(fig, path, force)
+    return caption
+
+
+FIGURES = (figure2, figure3, figure4, figure5, figure6)
+
+
+def _prepare_folder(folder, fmt, force):
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as exc:
+        raise BrdfxError(f"cannot create output folder: {exc.strerror}", folder) from None
+    paths = [os.path.join(folder, f"{name}.{fmt}") for name in NAMES]
+    for p in paths:           # refuse before writing anything
+        plots.check_output(p, force)
+    return paths
+
+
+def figures(src, folder, fmt="png", force=False) -> list[str]:
+    paths = _prepare_folder(folder, fmt, force)
+    return [fn(src, p, force) + f" [{p}]" for fn, p in zip(FIGURES, paths)]
+
+
+def run_figures(args) -> int:
+    from .claims import _compute_or_explain  # noqa: F401  (same backend errors)
+    src = measure.source(args.brdfs, args.backend)
+    try:
+        lines = figures(src, args.output, args.format, args.force)
+    except ImportError as exc:
+        raise BrdfxError(f"the {args.backend} backend is not available ({exc}); try "
+                         "--backend gl") from None
+    print("\n".join(lines))
+    return 0
+
+
+def demo_step(out_dir, args) -> list[str]:
+    folder = os.path.join(out_dir, "brdfs")
+    src = measure.source(folder if os.path.isdir(folder) else None,
+                         views.default_backend())
+    lines = figures(src, os.path.join(out_dir, "figures"), "png",
+                    getattr(args, "force", False))
+    return [f"paper's figures in {os.path.join(out_dir, 'figures')}:"] + lines
+
+
+__all__ = ["figures", "FIGURES", "references"]

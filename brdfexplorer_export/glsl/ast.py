@@ -1,0 +1,95 @@
+"""The syntax tree built by grammar.py and annotated in place by resolve.py.
+
+Every node keeps `pos`, its character offset in the shader text, which program.py
+maps to a line and column of the whole .brdf file. The resolver adds `type` to
+every expression, `sym` to names, `target` to calls, and wraps implicit int -> float
+conversions in Convert nodes, so the compiler and the op counter see explicit code.
+"""
+from __future__ import annotations
+
+
+class Node:
+    __slots__ = ("pos",)
+    fields: tuple = ()
+
+    def __init__(self, pos, *args):
+        self.pos = pos
+        for name, value in zip(self.fields, args):
+            setattr(self, name, value)
+
+    def __repr__(self):
+        inner = ", ".join(f"{f}={getattr(self, f, None)!r}" for f in self.fields)
+        return f"{type(self).__name__}({inner})"
+
+
+class Expr(Node):
+    # type: resolved Type; const: compile-time constant; pure: evaluating it cannot
+    # write anything or run a user function (so it may run on every lane)
+    __slots__ = ("type", "const", "pure")
+
+
+def _expr(name, fields, extra=()):
+    return type(name, (Expr,), {"__slots__": tuple(fields) + tuple(extra),
+                                "fields": tuple(fields)})
+
+
+def _stmt(name, fields, extra=()):
+    return type(name, (Node,), {"__slots__": tuple(fields) + tuple(extra),
+                                "fields": tuple(fields)})
+
+
+Literal = _expr("Literal", ("value", "ltype"))            # value: Python number/bool
+Name = _expr("Name", ("name",), ("sym", "direct"))  # direct: write without a mask
+Call = _expr("Call", ("name", "args"), ("target", "conv"))
+Constructor = _expr("Constructor", ("tspec", "args"))      # tspec: TypeSpec
+Index = _expr("Index", ("base", "index"))
+Field = _expr("Field", ("base", "name"), ("swizzle",))      # swizzle: component list
+ArrayLength = _expr("ArrayLength", ("base",))             # a.length() on arrays
+Unary = _expr("Unary", ("op", "operand"))                 # - + ! ~ and prefix ++ --
+Postfix = _expr("Postfix", ("op", "operand"))             # postfix ++ --
+Binary = _expr("Binary", ("op", "left", "right"))
+Ternary = _expr("Ternary", ("cond", "a", "b"))
+Assign = _expr("Assign", ("op", "target", "value"))       # op: "=", "+=", ...
+Sequence = _expr("Sequence", ("exprs",))
+Convert = _expr("Convert", ("operand",))                  # implicit, type = target
+
+
+class TypeSpec(Node):
+    """A written type: its name and, for `float[3] x` or `float[](...)`, an array size
+    (an expression, or the string "unsized")."""
+    __slots__ = ("name", "size", "type")
+    fields = ("name", "size")
+
+
+Declarator = _stmt("Declarator", ("name", "size", "init"), ("sym", "type"))
+Decl = _stmt("Decl", ("qualifiers", "tspec", "declarators"))
+Block = _stmt("Block", ("stmts",))
+ExprStmt = _stmt("ExprStmt", ("expr",))
+If = _stmt("If", ("cond", "then", "orelse"))
+For = _stmt("For", ("init", "cond", "step", "body"))
+While = _stmt("While", ("cond", "body"))
+DoWhile = _stmt("DoWhile", ("body", "cond"))
+Break = _stmt("Break", ())
+Continue = _stmt("Continue", ())
+Return = _stmt("Return", ("value",), ("ftype",))
+Empty = _stmt("Empty", ())
+Unsupported = _stmt("Unsupported", ("what",))   # parsed so the resolver can locate it
+Param = _stmt("Param", ("qualifier", "tspec", "name", "size"), ("sym",))
+FunctionDef = _stmt("FunctionDef", ("tspec", "name", "params", "body"),
+                    ("ret", "ptypes", "key", "nslots", "calls", "qualifiers"))
+Precision = _stmt("Precision", ())
+
+
+def walk(node):
+    """Every node under node (itself included), depth first."""
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, list):
+            stack.extend(reversed(n))
+            continue
+        if not isinstance(n, Node):
+            continue
+        yield n
+        for f in reversed(n.fields):
+            stack.append(getattr(n, f, None))

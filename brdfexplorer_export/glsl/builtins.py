@@ -1,0 +1,256 @@
+"""GLSL 4.10 built-in functions: signatures, NumPy implementations and op classes.
+
+Implementations take and return lane arrays (see types.py) and never raise: where GLSL
+leaves a result undefined they give what GPUs give (documented per function below,
+checked against Mesa llvmpipe where it is not a compile-time-folding artefact):
+  pow(x, y) = exp2(y * log2(x)):  x < 0 -> NaN; pow(0, 0) -> NaN; pow(0, y < 0) -> +inf
+  sqrt/inversesqrt/log/log2 of negatives -> NaN, of 0 -> 0 / +inf / -inf
+  asin/acos(|x| > 1), acosh(x < 1), atanh(|x| >= 1) -> NaN (or +-inf at atanh(+-1))
+  min/max/clamp ignore a NaN operand (IEEE maxNum, as llvmpipe and GPUs do)
+  sign(NaN) = 0; step(NaN, x) = 0 (computed as x >= edge); normalize(0) -> NaN
+  mod(x, 0) = NaN (x - y * floor(x / y)); smoothstep(e, e, x) = 0 (0/0 clamped)
+  inverse of a singular matrix -> inf/NaN entries
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .types import BOOL, FLOAT, INT, Type, gen_types
+
+
+@dataclass
+class Builtin:
+    name: str
+    params: tuple
+    ret: Type
+    impl: object                 # f(*arrays) -> array
+    cost: dict = field(default_factory=dict)   # op class -> count per call
+
+    @property
+    def key(self):
+        return (self.name, self.params)
+
+
+def _c(x, v):
+    """Constant v in the dtype of array x (keeps float32 code in float32)."""
+    return x.dtype.type(v)
+
+
+def _dot(a, b):
+    if a.ndim == 1:
+        return a * b
+    acc = a[0] * b[0]
+    for i in range(1, a.shape[0]):
+        acc = acc + a[i] * b[i]
+    return acc
+
+
+def _pow(x, y):
+    r = np.power(x, y)
+    zero = x == 0
+    # GPUs compute exp2(y * log2(x)); NumPy's C pow differs at these points
+    r = np.where(x < 0, np.nan, r)
+    return np.where(zero & (y == 0), np.nan, np.where(zero & (y < 0), np.inf, r)).astype(
+        r.dtype, copy=False)
+
+
+def _sign(x):
+    one = _c(x, 1)
+    return np.where(x > 0, one, np.where(x < 0, -one, _c(x, 0)))
+
+
+def _step(edge, x):
+    dt = np.result_type(edge, x)
+    return np.where(x >= edge, dt.type(1), dt.type(0))
+
+
+def _clamp(x, lo, hi):
+    if x.dtype.kind == "f":
+        return np.fmin(np.fmax(x, lo), hi)
+    return np.minimum(np.maximum(x, lo), hi)
+
+
+def _smoothstep(e0, e1, x):
+    t = _clamp((x - e0) / (e1 - e0), _c(x, 0), _c(x, 1))
+    return t * t * (_c(x, 3) - _c(x, 2) * t)
+
+
+def _mix(x, y, a):
+    if a.dtype == np.bool_:
+        return np.where(a, y, x)
+    return x * (_c(x, 1) - a) + y * a
+
+
+def _fma(a, b, c):
+    if a.dtype == np.float32:  # one rounding, as a fused multiply-add has
+        return (a.astype(np.float64) * b + c).astype(np.float32)
+    return a * b + c
+
+
+def _normalize(x):
+    return x * (_c(x, 1) / np.sqrt(_dot(x, x)))
+
+
+def _cross(a, b):
+    return np.stack(np.broadcast_arrays(a[1] * b[2] - b[1] * a[2],
+                                        a[2] * b[0] - b[2] * a[0],
+                                        a[0] * b[1] - b[0] * a[1]))
+
+
+def _refract(i, n, eta):
+    d = _dot(n, i)
+    k = _c(d, 1) - eta * eta * (_c(d, 1) - d * d)
+    r = eta * i - (eta * d + np.sqrt(k)) * n
+    return np.where(k < 0, _c(d, 0), r)
+
+
+def _lanes_first(m):
+    """(cols, rows, L) column-major -> (L, rows, cols) row-major for linalg."""
+    return np.moveaxis(m, -1, 0).swapaxes(1, 2)
+
+
+def _lanes_last(a):
+    return np.moveaxis(a.swapaxes(1, 2), 0, -1)
+
+
+def _determinant(m):
+    return np.ascontiguousarray(np.linalg.det(_lanes_first(m)).astype(m.dtype))
+
+
+def _inverse(m):
+    a = _lanes_first(m)
+    n = a.shape[-1]
+    det = np.linalg.det(a)
+    adj = np.empty_like(a)
+    for r in range(n):
+        for c in range(n):
+            minor = np.delete(np.delete(a, r, axis=1), c, axis=2)
+            adj[:, c, r] = (-1) ** (r + c) * (np.linalg.det(minor) if n > 1 else 1)
+    inv = adj / det[:, None, None]
+    return np.ascontiguousarray(_lanes_last(inv).astype(m.dtype))
+
+
+def _any(v):
+    return np.any(v, axis=0)
+
+
+def _all(v):
+    return np.all(v, axis=0)
+
+
+BUILTINS: dict[str, list[Builtin]] = {}
+
+
+def _add(name, params, ret, impl, cost):
+    BUILTINS.setdefault(name, []).append(Builtin(name, tuple(params), ret, impl, cost))
+
+
+def _comps(t: Type) -> int:
+    return t.components
+
+
+def _define():
+    G = gen_types("float")
+    IG = gen_types("int")
+    T, A, D, S, C, R = ("transcendental", "add_mul_fma", "div_rcp", "sqrt_rsqrt",
+                        "compare_select", "rounding")
+    unary = {
+        "radians": (lambda x: x * _c(x, np.pi / 180), {A: 1}),
+        "degrees": (lambda x: x * _c(x, 180 / np.pi), {A: 1}),
+        "sin": (np.sin, {T: 1}), "cos": (np.cos, {T: 1}), "tan": (np.tan, {T: 2, D: 1}),
+        "asin": (np.arcsin, {T: 1}), "acos": (np.arccos, {T: 1}),
+        "atan": (np.arctan, {T: 1}), "sinh": (np.sinh, {T: 2, A: 2, D: 1}),
+        "cosh": (np.cosh, {T: 2, A: 2, D: 1}), "tanh": (np.tanh, {T: 2, A: 2, D: 1}),
+        "asinh": (np.arcsinh, {T: 2, S: 1, A: 2}), "acosh": (np.arccosh, {T: 2, S: 1, A: 2}),
+        "atanh": (np.arctanh, {T: 1, D: 1, A: 3}),
+        "exp": (np.exp, {T: 1, A: 1}), "log": (np.log, {T: 1, A: 1}),
+        "exp2": (np.exp2, {T: 1}), "log2": (np.log2, {T: 1}),
+        "sqrt": (np.sqrt, {S: 1}), "inversesqrt": (lambda x: _c(x, 1) / np.sqrt(x), {S: 1}),
+        "floor": (np.floor, {R: 1}), "ceil": (np.ceil, {R: 1}), "trunc": (np.trunc, {R: 1}),
+        "round": (np.rint, {R: 1}), "roundEven": (np.rint, {R: 1}),
+        "fract": (lambda x: x - np.floor(x), {R: 1, A: 1}),
+    }
+    for name, (f, cost) in unary.items():
+        for g in G:
+            _add(name, [g], g, f, {k: v * g.components for k, v in cost.items()})
+
+    def per(g, cost):
+        return {k: v * g.components for k, v in cost.items()}
+
+    for g in G:
+        n = g.components
+        _add("atan", [g, g], g, np.arctan2, per(g, {T: 1, D: 1, C: 2}))
+        _add("pow", [g, g], g, _pow, per(g, {T: 2, A: 1}))
+        _add("abs", [g], g, np.abs, per(g, {C: 1}))
+        _add("sign", [g], g, _sign, per(g, {C: 2}))
+        _add("mod", [g, g], g, lambda x, y: x - y * np.floor(x / y), per(g, {D: 1, R: 1, A: 1}))
+        _add("min", [g, g], g, np.fmin, per(g, {C: 1}))
+        _add("max", [g, g], g, np.fmax, per(g, {C: 1}))
+        _add("clamp", [g, g, g], g, _clamp, per(g, {C: 2}))
+        _add("mix", [g, g, g], g, _mix, per(g, {A: 2}))
+        _add("mix", [g, g, Type("bool", g.shape)], g, _mix, per(g, {C: 1}))
+        _add("step", [g, g], g, _step, per(g, {C: 1}))
+        _add("smoothstep", [g, g, g], g, _smoothstep, per(g, {A: 4, D: 1, C: 2}))
+        _add("isnan", [g], Type("bool", g.shape), np.isnan, per(g, {C: 1}))
+        _add("isinf", [g], Type("bool", g.shape), np.isinf, per(g, {C: 1}))
+        _add("fma", [g, g, g], g, _fma, per(g, {A: 1}))
+        _add("length", [g], FLOAT, lambda x: np.sqrt(_dot(x, x)), {A: n, S: 1})
+        _add("distance", [g, g], FLOAT, lambda a, b: np.sqrt(_dot(a - b, a - b)),
+             {A: 2 * n, S: 1})
+        _add("dot", [g, g], FLOAT, _dot, {A: n})
+        _add("normalize", [g], g, _normalize, {A: 2 * n, S: 1})
+        _add("faceforward", [g, g, g], g,
+             lambda nn, i, nref: np.where(_dot(nref, i) < 0, nn, -nn), {A: 2 * n, C: n + 1})
+        _add("reflect", [g, g], g, lambda i, nn: i - _c(i, 2) * _dot(nn, i) * nn,
+             {A: 3 * n + 1})
+        _add("refract", [g, g, FLOAT], g, _refract, {A: 4 * n + 5, S: 1, C: n + 1})
+        if n > 1:
+            f = Type("float")
+            _add("mod", [g, f], g, lambda x, y: x - y * np.floor(x / y), per(g, {D: 1, R: 1, A: 1}))
+            _add("min", [g, f], g, np.fmin, per(g, {C: 1}))
+            _add("max", [g, f], g, np.fmax, per(g, {C: 1}))
+            _add("clamp", [g, f, f], g, _clamp, per(g, {C: 2}))
+            _add("mix", [g, g, f], g, _mix, per(g, {A: 2}))
+            _add("step", [f, g], g, _step, per(g, {C: 1}))
+            _add("smoothstep", [f, f, g], g, _smoothstep, per(g, {A: 4, D: 1, C: 2}))
+    _add("cross", [Type("float", (3,))] * 2, Type("float", (3,)), _cross, {A: 6})
+    for ig in IG:
+        _add("abs", [ig], ig, np.abs, per(ig, {C: 1}))
+        _add("sign", [ig], ig, np.sign, per(ig, {C: 2}))
+        for name, f in (("min", np.minimum), ("max", np.maximum)):
+            _add(name, [ig, ig], ig, f, per(ig, {C: 1}))
+            if ig.components > 1:
+                _add(name, [ig, INT], ig, f, per(ig, {C: 1}))
+        _add("clamp", [ig, ig, ig], ig, _clamp, per(ig, {C: 2}))
+        if ig.components > 1:
+            _add("clamp", [ig, INT, INT], ig, _clamp, per(ig, {C: 2}))
+    for n in (2, 3, 4):
+        bv = Type("bool", (n,))
+        for base in ("float", "int"):
+            v = Type(base, (n,))
+            for name, f in (("lessThan", np.less), ("lessThanEqual", np.less_equal),
+                            ("greaterThan", np.greater),
+                            ("greaterThanEqual", np.greater_equal),
+                            ("equal", np.equal), ("notEqual", np.not_equal)):
+                _add(name, [v, v], bv, f, {C: n})
+        _add("equal", [bv, bv], bv, np.equal, {C: n})
+        _add("notEqual", [bv, bv], bv, np.not_equal, {C: n})
+        _add("any", [bv], BOOL, _any, {C: n - 1})
+        _add("all", [bv], BOOL, _all, {C: n - 1})
+        _add("not", [bv], bv, np.logical_not, {C: n})
+    for c in (2, 3, 4):
+        for r in (2, 3, 4):
+            m = Type("float", (c, r))
+            _add("matrixCompMult", [m, m], m, np.multiply, {A: c * r})
+            _add("outerProduct", [Type("float", (r,)), Type("float", (c,))], m,
+                 lambda cv, rv: cv[None, :] * rv[:, None], {A: c * r})
+            _add("transpose", [m], Type("float", (r, c)), lambda x: x.swapaxes(0, 1), {})
+        m = Type("float", (c, c))
+        _add("determinant", [m], FLOAT, _determinant, {A: {2: 3, 3: 14, 4: 40}[c]})
+        _add("inverse", [m], m, _inverse,
+             {A: {2: 4, 3: 30, 4: 100}[c], D: 1})
+
+
+_define()

@@ -1,0 +1,182 @@
+"""A loaded analytic .brdf file that evaluates its own GLSL with NumPy.
+
+    brdf = load("x.brdf")              # parse + type-check once (errors: BrdfxError)
+    brdf.parameters                    # brdffile.Parameter list, file order
+    brdf.evaluate(L, V)                # (..., 3) float32, N/X/Y default to BRDF
+                                       # Explorer's frame, params default to the file's
+
+Inputs broadcast NumPy-style; work is done in chunks of CHUNK lanes so memory stays
+bounded for any number of samples. Compiled closures are cached per precision.
+"""
+from __future__ import annotations
+
+import bisect
+import os
+
+import numpy as np
+
+from ..brdffile import BrdfFile, Parameter, load_file, loads_file
+from ..errors import BrdfxError
+from . import compile as _compile
+from .grammar import GLSLSyntaxError, parse
+from .resolve import ResolveError, resolve
+from .types import BOOL, FLOAT, Type
+
+CHUNK = 65536
+PRECISIONS = {"float32": np.float32, "float64": np.float64}
+_UNIFORM_TYPES = {"float": FLOAT, "bool": BOOL, "color": Type("float", (3,))}
+
+
+class BRDF:
+    """An analytic .brdf file, parsed, type-checked and compiled to NumPy closures."""
+
+    def __init__(self, bf: BrdfFile):
+        self.file = bf
+        self.path = bf.path
+        starts = [0]
+        for i, ch in enumerate(bf.shader):
+            if ch == "\n":
+                starts.append(i + 1)
+        self._line_starts = starts
+        try:
+            self.ast = parse(bf.shader)
+            uniforms = [(p.name, _UNIFORM_TYPES[p.kind]) for p in bf.parameters]
+            self.program = resolve(self.ast, uniforms)
+        except (GLSLSyntaxError, ResolveError) as exc:
+            raise self.error(exc.message, exc.pos) from None
+        self._compiled = {}
+
+    # ------------------------------------------------------------ locations
+    def locate(self, pos):
+        """(file line, column) of an offset in the shader text (1-based)."""
+        if pos is None:
+            return (self.file.shader_lines[0], 1) if self.file.shader_lines else (None, None)
+        k = bisect.bisect_right(self._line_starts, pos) - 1
+        line = self.file.file_line(k + 1)
+        if line is None:   # at the very end of the text
+            return (self.file.shader_lines[-1], None) if self.file.shader_lines else \
+                (None, None)
+        return line, pos - self._line_starts[k] + 1
+
+    def error(self, message, pos) -> BrdfxError:
+        line, col = self.locate(pos)
+        return BrdfxError(message, self.path, line, col)
+
+    # ------------------------------------------------------------ API
+    @property
+    def parameters(self) -> list[Parameter]:
+        return self.file.parameters
+
+    def uniform_values(self, params, dtype):
+        """Lane arrays for every parameter (file defaults, overridden by params)."""
+        params = dict(params or {})
+        out = {}
+        for p in self.file.parameters:
+            value = params.pop(p.name, p.default)
+            try:
+                if p.kind == "bool":
+                    if isinstance(value, str):
+                        raise ValueError
+                    arr = np.array([bool(value)])
+                elif p.kind == "color":
+                    arr = np.asarray(value, dtype=dtype).reshape(3, 1)
+                else:
+                    arr = np.asarray(value, dtype=dtype).reshape(1)
+            except (ValueError, TypeError):
+                raise BrdfxError(f"parameter {p.name!r}: bad {p.kind} value {value!r}",
+                                 self.path) from None
+            out[p.name] = arr
+        if params:
+            raise BrdfxError(f"unknown parameter(s): {', '.join(sorted(map(str, params)))}"
+                             f" (the file has: "
+                             f"{', '.join(p.name for p in self.file.parameters) or 'none'})",
+                             self.path)
+        return out
+
+    def compiled(self, precision="float32", loop_cap=_compile.LOOP_CAP, perturb=None):
+        if precision not in PRECISIONS:
+            raise BrdfxError(f"precision must be float32 or float64, not {precision!r}")
+        key = (precision, loop_cap, perturb)
+        if key not in self._compiled:
+            c = _compile.Compiler(PRECISIONS[precision], loop_cap, perturb)
+            entry = c.function(self.program.entry)
+            inits = []
+            for sym, init in self.program.global_inits:
+                if sym.const:
+                    continue
+                f = c.expr(init) if init is not None else None
+                inits.append((sym.slot, f, c.zeros(sym.type)))
+            self._compiled[key] = (entry, inits)
+        return self._compiled[key]
+
+    def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
+                 precision="float32", chunk=CHUNK, loop_cap=_compile.LOOP_CAP,
+                 perturb=None):
+        """BRDF(L, V, N, X, Y) for direction arrays shaped (..., 3); returns (..., 3).
+
+        precision: "float32" (what GPUs compute) or "float64" (analysis). chunk: lanes
+        per pass. loop_cap: iterations after which a loop raises BrdfxError.
+        perturb: an int seed for the error-bound analysis of the tests (see
+        compile.GPU_ERROR), None for normal evaluation.
+        """
+        entry, inits = self.compiled(precision, loop_cap, perturb)
+        dtype = PRECISIONS[precision]
+        uni = self.uniform_values(params, dtype)
+        inputs = []
+        for name, a in zip("LVNXY", (L, V, N, X, Y)):
+            try:
+                a = np.asarray(a, dtype=dtype)
+            except (ValueError, TypeError):
+                raise BrdfxError(f"{name} must be an array of 3-vectors") from None
+            if a.ndim == 0 or a.shape[-1] != 3:
+                raise BrdfxError(f"{name} must have shape (..., 3), not {a.shape}")
+            inputs.append(a)
+        try:
+            shape = np.broadcast_shapes(*(a.shape for a in inputs))
+        except ValueError:
+            raise BrdfxError("L, V, N, X, Y shapes do not broadcast: "
+                             + ", ".join(str(a.shape) for a in inputs)) from None
+        count = int(np.prod(shape[:-1]))
+        flat = [a.reshape(3, 1) if a.size == 3 else
+                np.broadcast_to(a, shape).reshape(count, 3) for a in inputs]
+        nglobals = len(self.program.globals)
+        uniform_slots = [(s.slot, uni.get(s.name)) for s in self.program.globals
+                         if s.qualifier == "uniform"]
+        out = np.empty((count, 3), dtype=dtype)
+        with np.errstate(all="ignore"):
+            for start in range(0, count, chunk):
+                stop = min(start + chunk, count)
+                n = stop - start
+                g = [None] * nglobals
+                fr = _compile.Frame(n, g)
+                for slot, v in uniform_slots:
+                    g[slot] = v
+                for slot, f, zero in inits:
+                    if g[slot] is None:
+                        g[slot] = f(fr) if f is not None else zero
+                    elif f is not None and self.program.globals[slot].qualifier != "uniform":
+                        g[slot] = f(fr)
+                args = [a if a.shape == (3, 1) else np.ascontiguousarray(a[start:stop].T)
+                        for a in flat]
+                try:
+                    r = entry(fr, args).ret
+                except _compile.LoopCapError as exc:
+                    raise self.error(f"loop did not finish within {exc.cap} iterations "
+                                     "(GLSL loops must end; raise loop_cap if it is "
+                                     "meant to run longer)", exc.pos) from None
+                if r is None:
+                    r = np.zeros((3, 1), dtype=dtype)
+                out[start:stop] = np.broadcast_to(r, (3, n)).T
+        return out.reshape(shape)
+
+
+def from_file(bf: BrdfFile) -> BRDF:
+    return BRDF(bf)
+
+
+def loads(text: str, path=None) -> BRDF:
+    return BRDF(loads_file(text, path))
+
+
+def load(path) -> BRDF:
+    return BRDF(load_file(os.fspath(path)))

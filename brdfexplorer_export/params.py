@@ -1,0 +1,76 @@
+"""`--param NAME=VALUE`: parsing, and applying one list of settings to several files.
+
+A setting applies to every file that has a parameter of that name (so files that share
+parameter names, like the project's, are compared at the same values); a name that no
+file has is an error. Values: a number for a float slider (any finite value, also
+outside the slider's range, as BRDF Explorer's text box allows), 0/1/true/false/on/off
+for a check box, `R,G,B` for a colour.
+"""
+from __future__ import annotations
+
+import math
+
+from .errors import BrdfxError
+
+_TRUE = {"1", "true", "on", "yes"}
+_FALSE = {"0", "false", "off", "no"}
+
+
+def parse_assignments(items) -> list[tuple[str, str]]:
+    """['n=25', ...] -> [('n', '25'), ...]; BrdfxError for a malformed item."""
+    out = []
+    for item in items or ():
+        name, sep, value = item.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise BrdfxError(f"--param {item!r}: expected NAME=VALUE")
+        out.append((name, value))
+    return out
+
+
+def convert(param, text: str, where: str | None = None):
+    """The value of `text` for brdffile.Parameter `param` (BrdfxError if unreadable)."""
+    label = f"--param {param.name}={text}"
+    if param.kind == "bool":
+        low = text.lower()
+        if low in _TRUE:
+            return True
+        if low in _FALSE:
+            return False
+        raise BrdfxError(f"{label}: {param.name} is a check box; use 0 or 1", where)
+    parts = text.split(",") if param.kind == "color" else [text]
+    if len(parts) != (3 if param.kind == "color" else 1):
+        raise BrdfxError(f"{label}: {param.name} is a colour; use R,G,B", where)
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise BrdfxError(f"{label}: not a number", where) from None
+    if not all(math.isfinite(v) for v in values):
+        raise BrdfxError(f"{label}: not finite", where)
+    return tuple(values) if param.kind == "color" else values[0]
+
+
+def settings_for(files, assignments) -> list[dict]:
+    """For each BrdfFile, the dict of the assignments that apply to it (converted)."""
+    out = [dict() for _ in files]
+    for name, text in assignments:
+        used = False
+        for bf, values in zip(files, out):
+            for p in bf.parameters:
+                if p.name == name:
+                    values[name] = convert(p, text, bf.path)
+                    used = True
+        if not used:
+            raise BrdfxError(f"--param {name}={text}: no file has a parameter named "
+                             f"{name!r}")
+    return out
+
+
+def describe(values: dict) -> str:
+    def fmt(v):
+        if isinstance(v, bool):
+            return "1" if v else "0"
+        if isinstance(v, tuple):
+            return ",".join(f"{x:g}" for x in v)
+        return f"{v:g}"
+    return " ".join(f"{k}={fmt(v)}" for k, v in values.items())

@@ -1,0 +1,212 @@
+"""Model no more than a scene needs: the cheapest method that is accurate enough.
+
+Candidates are built from the registry for an n range: every method without
+coefficients as it is, and every coefficient method x form x delivery that serves the
+range (literal when the range is a single n, the smallest integer table covering the
+range, the closed form). Each is measured: its cost on the GL device (lobe level,
+baseline subtracted, the same run for all) and its float32 error as compiled, the
+worst over n in the range (integers, their midpoints, a log grid above 256, the ends).
+`choose()` keeps those whose error is within the tolerance and picks the cheapest.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from . import accuracy, lobes
+from .errors import BrdfxError
+from .variants import Variant, modes_of
+
+DEFAULT_TOLERANCE = 0.5 / 255.0
+ZONES = ("lobe", "epicenter")
+MAX_TABLE = 4096          # entries per coefficient array; larger ranges use the closed form
+
+
+def metric_name(relative: bool, zone: str) -> str:
+    if zone not in ZONES:
+        raise BrdfxError(f"unknown zone {zone!r} (choose from {', '.join(ZONES)})")
+    return f"{zone}_max_{'rel' if relative else 'abs'}"
+
+
+@dataclass
+class Candidate:
+    variant: Variant | None
+    label: str
+    cost_ns: float | None = None
+    cost_vs_pow: float | None = None
+    max_error: float | None = None
+    worst_n: float | None = None
+    kept: bool = False
+    reason: str = ""
+    extra: dict = field(default_factory=dict)
+
+    def as_json(self) -> dict:
+        v = self.variant
+        return {"id": v.id if v else self.label, "method": v.method if v else None,
+                "delivery": v.describe() if v else None,
+                "cost_ns": _num(self.cost_ns), "cost_vs_pow": _num(self.cost_vs_pow),
+                "max_error": _num(self.max_error), "worst_n": self.worst_n,
+                "kept": self.kept, "reason": self.reason}
+
+
+def _num(x):
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def check_range(lo: float, hi: float) -> None:
+    if not (math.isfinite(lo) and math.isfinite(hi)) or lo <= 0 or hi < lo:
+        raise BrdfxError(f"bad n range {lo:g} .. {hi:g} (need 0 < LO <= HI, finite)")
+
+
+def check_tolerance(tolerance: float) -> None:
+    if not math.isfinite(tolerance) or tolerance <= 0:
+        raise BrdfxError(f"tolerance must be a positive number, got {tolerance:g}")
+
+
+def candidate_variants(lo: float, hi: float) -> list[Candidate]:
+    """Every registry method x form x delivery that could serve n in [lo, hi]; those
+    that cannot are returned already dropped, with the reason."""
+    check_range(lo, hi)
+    out = []
+    for m in lobes.METHODS:
+        if not m.has_coefficients:
+            if lo <= m.n_min or hi > m.n_max:
+                out.append(Candidate(None, m.name, reason=f"dropped: serves only "
+                                     f"{m.n_min:g} < n <= {m.n_max:g}"))
+            else:
+                out.append(Candidate(Variant(m.name), m.name))
+            continue
+        for form in m.forms:
+            tag = m.name + ("/monomial" if form == "paper" else "")
+            if lo < 1.0:
+                out.append(Candidate(None, tag, reason="dropped: coefficients are defined "
+                                     "for n >= 1 only (the shader would clamp n to 1)"))
+                continue
+            deliveries = []
+            modes = modes_of(m)
+            if lo == hi and "literal" in modes:
+                deliveries.append(lobes.Delivery(mode="literal", n=lo, form=form))
+            t_lo, t_hi = math.floor(lo), math.ceil(hi)
+            if t_hi == t_lo:
+                t_hi += 1
+            if "table" not in modes:
+                pass
+            elif t_hi - t_lo + 1 <= MAX_TABLE:
+                deliveries.append(lobes.Delivery(mode="table", n_range=(t_lo, t_hi),
+                                                 form=form))
+            else:
+                out.append(Candidate(None, f"{tag}/table", reason=f"dropped: a table "
+                                     f"over {t_lo}..{t_hi} exceeds {MAX_TABLE} entries"))
+            if "closed-form" in modes:
+                deliveries.append(lobes.Delivery(mode="closed-form", n_range=(lo, hi),
+                                                 form=form))
+            for d in deliveries:
+                v = Variant(m.name, d)
+                out.append(Candidate(v, v.id))
+    return out
+
+
+def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
+    """Mark each candidate kept or dropped (with why) and return the cheapest kept one.
+
+    A candidate is kept when its measured error is within the tolerance and its cost
+    was measured; the winner is the kept one of least cost (ties: the smaller error).
+    None when no candidate meets the tolerance."""
+    check_tolerance(tolerance)
+    kept = []
+    for c in candidates:
+        if c.variant is None and c.reason:
+            c.kept = False
+            continue
+        if c.max_error is None or not math.isfinite(c.max_error):
+            c.kept, c.reason = False, "dropped: NaN/inf or no error measured"
+        elif c.max_error > tolerance:
+            at = f" at n = {c.worst_n:g}" if c.worst_n is not None else ""
+            c.kept, c.reason = False, (f"dropped: error {c.max_error:.3g}{at} > "
+                                       f"tolerance {tolerance:.3g}")
+        elif c.cost_ns is None or not math.isfinite(c.cost_ns):
+            c.kept, c.reason = False, "dropped: cost not measured"
+        else:
+            c.kept, c.reason = True, f"kept: error {c.max_error:.3g} <= {tolerance:.3g}"
+            kept.append(c)
+    if not kept:
+        return None
+    best = min(kept, key=lambda c: (c.cost_ns, c.max_error))
+    for c in kept:
+        if c is best:
+            c.reason += "; cheapest: selected"
+        else:
+            c.reason += f"; costs {c.cost_ns - best.cost_ns:+.3g} ns more than {best.label}"
+    return best
+
+
+def measure(candidates: list[Candidate], ctx, *, lo: float, hi: float, metric: str,
+            quick: bool = False, repeats: int = 5, progress=None) -> None:
+    """Fill cost_ns, cost_vs_pow, max_error and worst_n of the live candidates."""
+    from . import bench
+    live = [c for c in candidates if c.variant is not None]
+    if not live:
+        return
+    ns = accuracy.n_grid(lo, hi, quick=quick, fractional=True)
+    gl_eval = accuracy.GLLobe(ctx)
+    for i, c in enumerate(live):
+        rows = accuracy.sweep(gl_eval, c.variant, ns, "float32", quick=quick)
+        bad = [r for r in rows if r["nonfinite"]]
+        if bad:
+            c.max_error, c.worst_n = math.inf, bad[0]["n"]
+        else:
+            w = max(rows, key=lambda r: r[metric])
+            c.max_error, c.worst_n = w[metric], w["n"]
+        if progress:
+            progress(f"errors {i + 1}/{len(live)}: {c.label}")
+    timings, _ = bench.time_lobes(ctx, [c.variant for c in live], repeats=repeats,
+                                  target_ms=8.0 if quick else 15.0, progress=progress)
+    for c in live:
+        t = timings[c.variant.id]
+        c.cost_ns, c.cost_vs_pow = t.cost_ns, t.cost_vs_pow
+
+
+def export_delivery(v: Variant, lo: float, hi: float) -> lobes.Delivery:
+    """The Delivery to write for a selected variant: its own, or the n-only slider."""
+    if v.delivery is not None:
+        d = v.delivery
+        if d.mode == "literal":
+            return d
+        return lobes.Delivery(mode=d.mode, n_range=d.n_range, form=d.form)
+    try:
+        return lobes.Delivery(mode="closed-form", n_range=(lo, hi))
+    except ValueError as exc:
+        raise BrdfxError(f"cannot export n range {lo:g} .. {hi:g}: {exc}") from None
+
+
+def format_candidates(cands: list[Candidate], metric: str, tolerance: float,
+                      winner: Candidate | None) -> str:
+    lines = [f"{'candidate':40s} {metric:>18s} {'at n':>8s} {'cost ns':>8s} "
+             f"{'x pow':>6s}  decision"]
+    order = sorted(cands, key=lambda c: (not c.kept, c.cost_ns if c.cost_ns is not None
+                                         else math.inf))
+    for c in order:
+        err = "-" if c.max_error is None else f"{c.max_error:.3g}"
+        at = "-" if c.worst_n is None else f"{c.worst_n:g}"
+        cost = "-" if c.cost_ns is None else f"{c.cost_ns:.3f}"
+        ratio = "-" if c.cost_vs_pow is None else f"{c.cost_vs_pow:.2f}"
+        lines.append(f"{c.label:40s} {err:>18s} {at:>8s} {cost:>8s} {ratio:>6s}  {c.reason}")
+    if winner is None:
+        lines.append(f"no candidate meets tolerance {tolerance:.3g} ({metric})")
+    else:
+        lines.append(f"selected: {winner.label} ({winner.variant.describe()}), "
+                     f"{metric} {winner.max_error:.3g} <= {tolerance:.3g}, "
+                     f"cost {winner.cost_ns:.3f} ns per lobe evaluation")
+    return "\n".join(lines)
+
+
+def impossible_message(cands: list[Candidate], metric: str, tolerance: float,
+                       lo: float, hi: float) -> str:
+    measured = [c for c in cands if c.max_error is not None and math.isfinite(c.max_error)]
+    best = min(measured, key=lambda c: c.max_error, default=None)
+    msg = (f"no method meets tolerance {tolerance:.3g} ({metric}, float32 as compiled) "
+           f"over n = {lo:g} .. {hi:g}")
+    if best is not None:
+        msg += (f"; the most accurate, {best.label}, reaches {best.max_error:.3g} "
+                f"(at n = {best.worst_n:g})")
+    return msg

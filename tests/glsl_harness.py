@@ -1,0 +1,91 @@
+"""Shared pieces of the GLSL evaluator tests: random inputs and the Mesa comparison.
+
+Tolerance policy (evaluator float32 `ev` vs Mesa llvmpipe float32 `gl`, per lane and
+channel):
+    |gl - ev| <= ATOL + RTOL * max(|gl|, |ev|) + SPREAD * |ev - ev64| + PERT * dev
+- ATOL = 1e-6, RTOL = 1e-5: a few float32 ulps (llvmpipe may fuse a*b+c, reorder).
+- |ev - ev64|: how far float32 rounding alone moves this lane (cancellation,
+  ill-conditioned formulas); SPREAD = 4.
+- dev: the largest change of the float64 result when every transcendental built-in
+  (acos, pow, exp, ...) is nudged by the error Mesa's implementation has (measured;
+  compile.GPU_ERROR, e.g. acos +-4e-4 absolute, pow 3e-6 relative), with random signs
+  per call site, over NPERT runs; PERT = 2. This lets a shader that amplifies acos'
+  error (pow(cos(acos(x) - ...), 100)) differ as much as the error model explains,
+  and no more.
+Non-finite results must match in kind (NaN / +inf / -inf). No fraction of lanes is
+excused: one lane outside the bound fails the test.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+ATOL = 1e-6
+RTOL = 1e-5
+SPREAD = 4.0
+PERT = 2.0
+NPERT = 3
+
+
+def unit_vectors(rng, n, hemisphere=True):
+    v = rng.normal(size=(n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    if hemisphere:
+        v[:, 2] = np.abs(v[:, 2])
+    return v.astype(np.float32)
+
+
+def random_params(rng, parameters):
+    """Random slider values: floats on BRDF Explorer's 1000-step grid, bools, colours."""
+    out = {}
+    for p in parameters:
+        if p.kind == "float":
+            k = rng.integers(0, 1001)
+            out[p.name] = float(np.float32(p.min + (k / 1000) * (p.max - p.min)))
+        elif p.kind == "bool":
+            out[p.name] = bool(rng.integers(0, 2))
+        else:
+            out[p.name] = tuple(float(x) for x in rng.random(3).astype(np.float32))
+    return out
+
+
+def compare(ev32, ev64, gl, dev=0.0):
+    """Indices of lanes that break the tolerance policy."""
+    ev32 = np.asarray(ev32, np.float64)
+    ev64 = np.asarray(ev64, np.float64)
+    gl = np.asarray(gl, np.float64)
+    dev = np.nan_to_num(np.asarray(dev, np.float64), nan=0.0, posinf=np.inf)
+    fin = np.isfinite(ev32) & np.isfinite(gl)
+    kind_ok = np.where(fin, True, (np.isnan(ev32) & np.isnan(gl)) | (ev32 == gl))
+    with np.errstate(invalid="ignore"):
+        spread = np.where(np.isfinite(ev64), np.abs(ev32 - ev64), np.inf)
+        tol = (ATOL + RTOL * np.maximum(np.abs(gl), np.abs(ev32)) + SPREAD * spread
+               + PERT * dev)
+        err = np.abs(gl - ev32)
+        bad = ~kind_ok | (fin & (err > tol))
+    lanes = np.nonzero(bad.any(axis=-1))[0]
+    return lanes
+
+
+def crosscheck(brdf, glprog, rng, n=2000, hemisphere=True, params=None, frame=False):
+    """Run both backends on the same random inputs; return (lanes that fail, inputs)."""
+    L = unit_vectors(rng, n, hemisphere)
+    V = unit_vectors(rng, n, hemisphere)
+    if frame:   # random orthonormal frames too, for test shaders that use N, X, Y
+        N = unit_vectors(rng, n, False)
+        X = np.cross(N, unit_vectors(rng, n, False))
+        X /= np.linalg.norm(X, axis=1, keepdims=True)
+        Y = np.cross(N, X)
+        dirs = (L, V, N.astype(np.float32), X.astype(np.float32), Y.astype(np.float32))
+    else:
+        dirs = (L, V, (0, 0, 1), (1, 0, 0), (0, 1, 0))
+    params = random_params(rng, brdf.parameters) if params is None else params
+    ev32 = brdf.evaluate(*dirs, params=params)
+    ev64 = brdf.evaluate(*dirs, params=params, precision="float64")
+    dev = 0.0
+    with np.errstate(invalid="ignore"):
+        for seed in range(NPERT):
+            pert = brdf.evaluate(*dirs, params=params, precision="float64", perturb=seed)
+            dev = np.fmax(dev, np.abs(pert - ev64))
+    full = [np.broadcast_to(np.asarray(d, np.float32), (n, 3)) for d in dirs]
+    gl = glprog.evaluate(*full, params=params)
+    return compare(ev32, ev64, gl, dev), (full, params, ev32, ev64, gl)

@@ -1,0 +1,296 @@
+"""The measurement method itself: baseline subtraction, a slower method measures slower,
+reported errors match a direct computation, select's decision rule.
+
+Timing assertions are orderings with large margins only (this runs on 2 busy cores);
+GL tests skip visibly without EGL unless BRDFX_REQUIRE_GL=1 (conftest.gl_context).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+
+from brdfexplorer_export import accuracy, bench, cli, lobes, lobemath, stability, variants
+from brdfexplorer_export import select as sel
+from brdfexplorer_export.errors import BrdfxError
+
+
+def _slow_glsl(m, d):
+    """pow(c, n) plus a loop of 12 dependent transcendental operations (the loop result
+    is folded into the value so the compiler cannot drop it)."""
+    return lobes.Glsl((), f"float {m.function_name}(float c, float n)\n{{\n"
+                          "    float x = c;\n"
+                          "    for (int k = 0; k < 12; ++k)\n"
+                          "        x = sin(x * 1.3 + 0.1) + exp2(-x) * 0.5;\n"
+                          "    return pow(c, n) + 1.0e-20 * x;\n}\n")
+
+
+SLOW = lobes.Method("slow_pow", "pow with 12 extra transcendental steps", lobemath.exact,
+                    _slow_glsl, exact=True, cost_class="deliberately slow")
+
+
+@pytest.fixture
+def with_slow_method(monkeypatch):
+    """A registry-like method added to the registry, as the lead's issue 6 will do."""
+    monkeypatch.setattr(lobes, "METHODS", lobes.METHODS + (SLOW,))
+    monkeypatch.setattr(lobes, "BY_NAME", {**lobes.BY_NAME, SLOW.name: SLOW})
+    return SLOW
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    from brdfexplorer_export import gl
+    try:
+        c = gl.context()
+    except gl.GLUnavailable as exc:
+        if gl.gl_required():
+            pytest.fail(f"BRDFX_REQUIRE_GL is set but no GL context: {exc}")
+        pytest.skip(f"no EGL/OpenGL context on this machine: {exc}")
+    if c.version_code < 430:
+        pytest.skip(f"compute shaders need GL 4.3, have {c.version_code}")
+    return c
+
+
+# ---------------------------------------------------------------- timing method
+
+def test_registry_iteration_picks_up_a_new_method(with_slow_method):
+    ids = [v.id for v in variants.all_variants()]
+    assert "slow_pow" in ids
+    assert [m.name for m in lobes.METHODS if m.name in ids or any(
+        i.startswith(m.name + "/") for i in ids)] == [m.name for m in lobes.METHODS]
+
+
+def test_baseline_is_subtracted_and_slow_method_measures_slower(ctx, with_slow_method):
+    empty_copy = bench.lobe_program(ctx, "empty_copy", bench.EMPTY_LOBE, "brdfx_empty")
+    slow = variants.Variant("slow_pow")
+    res, iters = bench.time_lobes(ctx, [slow], repeats=5, target_ms=6.0, groups=64)
+    # the same again with an empty-lobe copy measured side by side
+    empty = bench.lobe_program(ctx, "_empty", bench.EMPTY_LOBE, "brdfx_empty")
+    pow_prog = bench.lobe_program(ctx, "_pow", bench.POW_LOBE, "brdfx_pow")
+    res2 = bench.time_programs(ctx, [empty_copy], empty, pow_prog, groups=64, iters=iters,
+                               repeats=5)
+    evals = 64 * bench.LOCAL_SIZE * iters
+    harness_ns = res2["_empty"].raw_ms * 1e6 / evals
+    assert res["_empty"].cost_ns == 0.0 and res2["_empty"].cost_ns == 0.0
+    # the empty harness itself takes real time; an identical copy costs ~nothing after
+    # the subtraction (far below the harness time and below pow)
+    assert harness_ns > 0
+    assert abs(res2["empty_copy"].cost_ns) < 0.5 * harness_ns
+    assert abs(res2["empty_copy"].cost_ns) < 0.5 * res2["_pow"].cost_ns
+    # 12 sin + exp2 steps on top of pow: several times pow, with a wide margin
+    assert res["slow_pow"].cost_ns > 2.0 * res["_pow"].cost_ns > 0
+    assert res["slow_pow"].cost_vs_pow > 2.0
+    assert len(res["slow_pow"].rounds) == 5
+    assert math.isfinite(res["slow_pow"].checksum)
+
+
+def test_file_level_timing_runs_whole_files(ctx):
+    v = [variants.Variant(m.name) for m in lobes.METHODS if not m.has_coefficients][:2]
+    res, iters = bench.time_files(ctx, v, repeats=3, target_ms=3.0, groups=32)
+    assert iters >= 1
+    for x in v:
+        assert res[x.id].cost_ns > 0      # a whole BRDF is never free
+        assert math.isfinite(res[x.id].checksum)
+
+
+def test_file_source_drives_n_per_evaluation():
+    from brdfexplorer_export import export
+    bf = export.build(export.ExportSpec("x", (lobes.METHODS[0].name,)))
+    src, has_n = bench.file_source(bf)
+    assert has_n and "uniform float n;" not in src and "\nfloat n;\n" in src
+    assert "n = nn;" in src
+
+
+# ---------------------------------------------------------------- errors
+
+def test_reported_errors_match_direct_computation_float64():
+    v = variants.Variant("schlick")
+    rows = accuracy.sweep(accuracy.ReferenceLobe(), v, [10.0, 100.0], "float64")
+    for r in rows:
+        n = r["n"]
+        c = np.linspace(0.0, 1.0, 2_000_001)
+        f = c / (n - n * c + c)
+        e = c ** n
+        err = np.abs(f - e)
+        assert r["lobe_max_abs"] == pytest.approx(err.max(), rel=1e-3)
+        epi = e >= 0.5
+        assert r["epicenter_max_rel"] == pytest.approx((err[epi] / e[epi]).max(), rel=1e-3)
+        rms = math.sqrt(np.mean(err ** 2))           # c uniform on [0, 1]
+        assert r["rms"] == pytest.approx(rms, rel=1e-3)
+
+
+def test_reported_errors_match_direct_computation_float32_on_gl(ctx):
+    v = variants.Variant("schlick")
+    ev = accuracy.GLLobe(ctx)
+    n = 25.0
+    row = accuracy.sweep(ev, v, [n], "float32")[0]
+    c = accuracy.c_grid(n)
+    c32 = c.astype(np.float32)
+    n32 = np.float32(n)
+    f = (c32 / (n32 - n32 * c32 + c32)).astype(np.float64)    # schlick in float32
+    got = ev(v, c, np.full(c.size, n))
+    assert np.allclose(got, f, rtol=3e-7, atol=3e-8)
+    err = np.abs(f - c ** n)
+    assert row["lobe_max_abs"] == pytest.approx(err.max(), rel=1e-4)
+
+
+def test_c_grid_resolves_the_lobe_at_large_n():
+    for n in (1.0, 256.0, 1e4, 1e5):
+        c = accuracy.c_grid(n)
+        q = 0.5 ** (1.0 / n)
+        assert c[0] == 0.0 and c[-1] == 1.0 and np.all(np.diff(c) > 0)
+        assert (c >= q).sum() > 50          # the epicenter is sampled densely
+        assert np.float32(q) in c.astype(np.float32)
+
+
+def test_n_grid_covers_integers_and_log_grid():
+    ns = accuracy.n_grid()
+    assert set(range(1, 257)) <= set(ns.tolist())
+    assert ns.max() == 1e4 and len(ns[ns > 256]) >= 32
+    assert all(x in ns for x in accuracy.REPORT_N)
+
+
+# ---------------------------------------------------------------- stability
+
+def test_stability_reports_clamping_and_refusal(ctx):
+    ev = accuracy.GLLobe(ctx)
+    table = variants.Variant("paper_combined", lobes.Delivery(mode="table",
+                                                              n_range=(1.0, 1000.0)))
+    cell = stability.cell(ev, table, 1e5, "float32", quick=True)
+    assert cell["status"] == "clamped to 1000"
+    lit = variants.Variant("paper_combined", lobes.Delivery(mode="literal", n=100.0))
+    assert stability.cell(ev, lit, 0.5, "float32", quick=True)["status"].startswith("refused")
+    closed = variants.Variant("paper_combined", lobes.Delivery(mode="closed-form",
+                                                               n_range=(1.0, 1e4)))
+    assert stability.cell(ev, closed, 0.5, "float32", quick=True)["status"] == "clamped to 1"
+
+
+def test_monomial_cubic_fails_in_float32_where_stable_form_holds(ctx):
+    ev = accuracy.GLLobe(ctx)
+    rows = {}
+    for form in ("stable", "paper"):
+        v = variants.Variant("paper_cubic", lobes.Delivery(mode="literal", n=1e4, form=form))
+        rows[form] = accuracy.sweep(ev, v, [1e4], "float32", quick=True)[0]
+    assert rows["stable"]["epicenter_max_rel"] < 0.01
+    assert rows["paper"]["epicenter_max_rel"] > 10 * rows["stable"]["epicenter_max_rel"]
+
+
+# ---------------------------------------------------------------- select
+
+def _cands():
+    mk = lambda name, cost, err: sel.Candidate(variants.Variant(name), name, cost, None,
+                                               err, 10.0)
+    return [mk("blinn_phong", 1.0, 1e-6), mk("schlick", 0.1, 0.2),
+            mk("spherical_gaussian", 0.3, 1e-3), mk("exp2_log2", 0.9, 1e-6)]
+
+
+def test_select_picks_the_cheapest_within_tolerance():
+    c = _cands()
+    w = sel.choose(c, 2e-3)
+    assert w.label == "spherical_gaussian"
+    by = {x.label: x for x in c}
+    assert not by["schlick"].kept and "0.2" in by["schlick"].reason
+    assert by["exp2_log2"].kept and "more than spherical_gaussian" in by["exp2_log2"].reason
+    assert sel.choose(_cands(), 1e-5).label == "exp2_log2"
+    assert sel.choose(_cands(), 1.0).label == "schlick"
+
+
+def test_select_refuses_impossible_and_bad_tolerances():
+    c = _cands()
+    assert sel.choose(c, 1e-9) is None
+    msg = sel.impossible_message(c, "lobe_max_abs", 1e-9, 1, 10)
+    assert "no method meets tolerance 1e-09" in msg and "blinn_phong" in msg
+    for bad in (0.0, -1.0, math.inf, math.nan):
+        with pytest.raises(BrdfxError):
+            sel.choose(_cands(), bad)
+
+
+def test_candidates_cover_registry_and_respect_domains():
+    cands = sel.candidate_variants(0.5, 10.0)
+    dropped = [c for c in cands if c.variant is None]
+    assert dropped and all("n >= 1" in c.reason for c in dropped if "coefficients" in c.reason)
+    live = {c.variant.method for c in cands if c.variant is not None}
+    assert live == {m.name for m in lobes.METHODS if not m.has_coefficients}
+    one = sel.candidate_variants(100.0, 100.0)
+    assert any(c.variant and c.variant.mode == "literal" for c in one)
+    tab = [c.variant.delivery for c in sel.candidate_variants(3.5, 40.2)
+           if c.variant and c.variant.mode == "table"]
+    assert tab and all(d.n_range == (3, 41) for d in tab)   # the smallest covering table
+
+
+def test_select_cli_bad_options_exit_2(capsys):
+    assert cli.main(["select", "--tolerance", "0"]) == 2
+    assert cli.main(["select", "--n-range", "10", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 2 and "Traceback" not in err
+
+
+def test_pareto_frontier():
+    pts = [(1.0, 1.0), (2.0, 0.5), (0.5, 2.0), (3.0, 0.6), (2.5, 0.1)]
+    assert sel_front(pts) == [2, 0, 1, 4]
+
+
+def sel_front(pts):
+    from brdfexplorer_export import charts
+    return charts.pareto_frontier(pts)
+
+
+# ---------------------------------------------------------------- the CLI end to end
+
+@pytest.fixture
+def small_registry(monkeypatch):
+    keep = {"blinn_phong", "schlick", "paper_combined"}
+    methods = tuple(m for m in lobes.METHODS if m.name in keep)
+    monkeypatch.setattr(lobes, "METHODS", methods)
+    return methods
+
+
+def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
+    out = tmp_path / "b"
+    js = tmp_path / "r.json"
+    assert cli.main(["bench", "--quick", "--repeats", "3", "-o", str(out),
+                     "--json", str(js)]) == 0
+    printed = capsys.readouterr().out
+    assert "x pow" in printed and "n=10000" in printed
+    data = json.loads(js.read_text())
+    names = {e["name"] for e in data["methods"]}
+    assert names == {m.name for m in small_registry}
+    for e in data["methods"]:
+        assert {"name", "backend", "cost_ns", "cost_vs_pow", "errors"} <= set(e)
+        assert e["backend"] == "llvmpipe"
+        for r in e["errors"]:
+            assert {"n", "precision", "epicenter_max_rel", "lobe_max_abs", "rms"} <= set(r)
+    prim = {e["name"]: e for e in data["methods"] if e["primary"]}
+    ns = {r["n"] for r in prim["paper_combined"]["errors"]}
+    assert {1.0, 10.0, 25.0, 100.0, 256.0, 1000.0, 1e4} <= ns
+    for name in ("pareto.png", "stability.png", "monomial.png", "stability.txt",
+                 "bench.json"):
+        assert (out / name).stat().st_size > 0
+    # a second run may overwrite its own files; a foreign file is refused
+    (out / "pareto.png").write_text("not ours")
+    assert cli.main(["bench", "--quick", "-o", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert (out / "pareto.png").read_text() == "not ours"
+
+
+def test_bench_gpu_backend_refused_cleanly_without_gpu(ctx, tmp_path, capsys):
+    if not bench.is_software(ctx.info["GL_RENDERER"]):
+        pytest.skip("a GPU is present")
+    assert cli.main(["bench", "--backend", "gpu", "-o", str(tmp_path)]) == 2
+    assert "gpu" in capsys.readouterr().err
+
+
+def test_export_auto_writes_only_the_winner(ctx, small_registry, tmp_path, capsys):
+    out = tmp_path / "auto"
+    rc = cli.main(["export", "--auto", "--n-range", "100", "100", "--tolerance", "0.01",
+                   "--zone", "epicenter", "--relative", "--quick", "-o", str(out)])
+    assert rc == 0
+    files = sorted(p.name for p in out.iterdir())
+    assert len(files) == 1
+    text = (out / files[0]).read_text()
+    assert "fixed at 100" in text or "n range" in text
+    assert cli.main(["export", "--auto", "--method", "schlick", "-o", str(out)]) == 2
+    assert cli.main(["export", "--tolerance", "0.1", "-o", str(out)]) == 2
