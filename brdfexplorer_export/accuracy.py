@@ -143,7 +143,9 @@ class GLLobe:
             try:
                 self._progs[key] = self.ctx.compute_shader(src)
             except Exception as exc:
-                raise BrdfxError(f"GLSL compiler: {str(exc).strip()[:300]}") from None
+                lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+                errs = [ln for ln in lines if "error" in ln.lower()] or lines[:3]
+                raise BrdfxError(f"GLSL compiler: {' '.join(errs[:2])[:300]}") from None
         return self._progs[key]
 
     def run(self, glsl: str, function_name: str, c, n) -> np.ndarray:

@@ -8,6 +8,9 @@ The method (every choice is there to measure throughput, not a compiler's clever
   hoisted out of the loop (in a fragment shader every pixel pays it once);
 - every result is summed and the sum is written to a storage buffer (read back at the
   end), so nothing is eliminated; n is summed too, in every program alike;
+- the clock: on a software renderer (llvmpipe) the CPU time of this process, which
+  sums llvmpipe's worker threads and does not count the time other programs hold the
+  cores (the 2-core CI machine is shared); on a GPU wall time around glFinish;
 - the same harness with an *empty lobe* (`return c;`) is timed in the same rounds and
   subtracted, so the cost is that of the lobe alone (`cost_ns`, per evaluation);
 - one warm-up dispatch per program (the JIT compiles there), then `repeats` rounds in
@@ -174,9 +177,10 @@ def _compile(ctx, source: str, what: str):
     try:
         return ctx.compute_shader(source)
     except Exception as exc:
-        msg = str(exc).strip().splitlines()
+        lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+        errs = [ln for ln in lines if "error" in ln.lower()] or lines[:3]
         raise BrdfxError(f"GLSL compiler ({what}): "
-                         f"{' '.join(msg[:3]) if msg else 'unknown error'}") from None
+                         f"{' '.join(errs[:2]) if errs else 'unknown error'}") from None
 
 
 def lobe_program(ctx, key: str, lobe_glsl: str, function_name: str,
@@ -233,8 +237,24 @@ class Timing:
     checksum: float
 
 
+CLOCKS = ("cpu", "wall")
+
+
+def default_clock(ctx) -> str:
+    """CPU time of this process for a software renderer (its threads do the work, and
+    CPU time does not count the time other programs take the cores), wall time with
+    glFinish for a GPU."""
+    return "cpu" if is_software(ctx.info["GL_RENDERER"]) else "wall"
+
+
+def _now(clock: str) -> float:
+    if clock == "cpu":
+        return time.clock_gettime(time.CLOCK_PROCESS_CPUTIME_ID)
+    return time.perf_counter()
+
+
 def _dispatch(ctx, prog: Program, buf, groups: int, iters: int, seed: float,
-              inner: int = 1) -> float:
+              inner: int = 1, clock: str = "wall") -> float:
     sh = prog.shader
     for name, value in prog.uniforms.items():
         if name in sh:
@@ -250,16 +270,16 @@ def _dispatch(ctx, prog: Program, buf, groups: int, iters: int, seed: float,
     ctx.finish()
     best = float("inf")
     for _ in range(inner):
-        t0 = time.perf_counter()
+        t0 = _now(clock)
         sh.run(groups)
         ctx.finish()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, _now(clock) - t0)
     return best
 
 
 def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Program | None,
                   *, groups: int = 128, iters: int | None = None, repeats: int = 7,
-                  target_ms: float = 15.0, inner: int = 3,
+                  target_ms: float = 15.0, inner: int = 3, clock: str | None = None,
                   progress=None) -> dict[str, Timing]:
     """Time every program side by side; see the module docstring for the method.
 
@@ -270,6 +290,9 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
     keys = [p.key for p in allp]
     if len(set(keys)) != len(keys):
         raise ValueError("duplicate program keys")
+    clock = clock or default_clock(ctx)
+    if clock not in CLOCKS:
+        raise ValueError(f"unknown clock {clock!r}")
     count = groups * LOCAL_SIZE
     buf = ctx.buffer(reserve=count * 4)
     try:
@@ -279,8 +302,8 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
             for _ in range(6):
                 _dispatch(ctx, empty, buf, groups, iters, 0.1)
                 _dispatch(ctx, probe, buf, groups, iters, 0.1)
-                te = min(_dispatch(ctx, empty, buf, groups, iters, 0.2) for _ in range(2))
-                tp = min(_dispatch(ctx, probe, buf, groups, iters, 0.2) for _ in range(2))
+                te = _dispatch(ctx, empty, buf, groups, iters, 0.2, 2, clock)
+                tp = _dispatch(ctx, probe, buf, groups, iters, 0.2, 2, clock)
                 extra = max(tp - te, 1e-5, 0.05 * tp)
                 if extra * 1e3 >= 0.5 * target_ms or iters >= 1 << 16:
                     break
@@ -296,7 +319,7 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
                 # odd rounds run backwards: a slow drift of the machine hits all alike
                 pp = allp[j] if r % 2 == 0 else allp[-1 - j]
                 raw[pp.key].append(_dispatch(ctx, pp, buf, groups, iters,
-                                             0.1 + 0.0137 * r + 0.001 * j, inner))
+                                             0.1 + 0.0137 * r + 0.001 * j, inner, clock))
             if progress:
                 progress(f"round {r + 1}/{repeats}")
         evals = count * iters
@@ -322,6 +345,7 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
                         statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds,
                         checks[k])
     out["_iters"] = iters
+    out["_clock"] = clock
     return out
 
 
@@ -329,7 +353,7 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
 
 def time_lobes(ctx, variants: list[Variant], *, extra: dict[str, tuple[str, str]] | None = None,
                repeats: int = 7, target_ms: float = 15.0, groups: int = 128,
-               progress=None) -> tuple[dict[str, Timing], int]:
+               inner: int = 3, progress=None) -> tuple[dict[str, Timing], int]:
     """Lobe-level cost of each variant (and of `extra` {key: (glsl, function)})."""
     empty = lobe_program(ctx, "_empty", EMPTY_LOBE, "brdfx_empty")
     pow_prog = lobe_program(ctx, "_pow", POW_LOBE, "brdfx_pow")
@@ -338,13 +362,14 @@ def time_lobes(ctx, variants: list[Variant], *, extra: dict[str, tuple[str, str]
     for key, (src, fn) in (extra or {}).items():
         progs.append(lobe_program(ctx, key, src, fn))
     res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
-                        target_ms=target_ms, progress=progress)
+                        target_ms=target_ms, inner=inner, progress=progress)
     iters = res.pop("_iters")
+    res.pop("_clock", None)
     return res, iters
 
 
 def time_files(ctx, variants: list[Variant], *, repeats: int = 7, target_ms: float = 15.0,
-               groups: int = 128, progress=None) -> tuple[dict[str, Timing], int]:
+               groups: int = 128, inner: int = 3, progress=None) -> tuple[dict[str, Timing], int]:
     """Whole-file cost: each variant's exported .brdf, BRDF() over hemisphere samples.
 
     The reference is BRDF Explorer's own model, pow in the same exported shading code
@@ -359,8 +384,9 @@ def time_files(ctx, variants: list[Variant], *, repeats: int = 7, target_ms: flo
     pow_prog = file_program(ctx, "_pow", pow_bf, (1.0, 1000.0),
                             params={"divide_by_NdotL": False})
     res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
-                        target_ms=target_ms, progress=progress)
+                        target_ms=target_ms, inner=inner, progress=progress)
     iters = res.pop("_iters")
+    res.pop("_clock", None)
     return res, iters
 
 
@@ -402,9 +428,9 @@ def time_numpy(variants: list[Variant], *, size: int = 1 << 16, repeats: int = 5
         p(c, n, "float32")
     for r in range(repeats):
         for k, p in probes.items():
-            t0 = time.perf_counter()
+            t0 = _now("cpu")
             p(c, n, "float32")
-            raw[k].append(time.perf_counter() - t0)
+            raw[k].append(_now("cpu") - t0)
         if progress:
             progress(f"numpy round {r + 1}/{repeats}")
     out = {}

@@ -95,6 +95,8 @@ def pareto_chart(entries: list[dict], path: str, *, metric: str = "lobe_max_abs"
         ax.axhline(0.5 / 255, color="0.5", ls="--", lw=0.8, label="0.5/255")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        from matplotlib.ticker import NullFormatter
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("measured cost, ns per lobe evaluation (baseline subtracted)")
         ax.set_title(label)
         ax.grid(True, which="both", alpha=0.25)
@@ -136,8 +138,9 @@ def stability_heatmap(cells: list[dict], path: str, *, metric: str = "lobe_max_a
         ax.set_xticks(range(len(cols)), [_ncol(n) for n in cols], fontsize=8)
         ax.set_yticks(range(len(rows)), rows, fontsize=7)
         ax.set_title(f"{precision}: log10 {metric} (N NaN/inf, - negative, M not "
-                     "monotonic, C clamped, R refused, . not run)", fontsize=8)
+                     "monotonic, C clamped, R refused, F failed, . not run)", fontsize=8)
         ax.set_facecolor("0.85")
+    fig.subplots_adjust(left=0.16, right=0.9, top=0.93, bottom=0.05, wspace=0.05)
     fig.colorbar(im, ax=axes, shrink=0.8, label=f"log10 {metric}")
     return _save(fig, path, mark)
 

@@ -134,6 +134,11 @@ def finding(check, passed, worst_value, params, level="error", **kw) -> dict:
 
 def check_values(prog, bf, setting_list):
     """finite, nonnegative and reciprocity findings over the direction pairs."""
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        return _check_values(prog, bf, setting_list)
+
+
+def _check_values(prog, bf, setting_list):
     L, V = direction_pairs()
     worst_nf = (0, None, None, None)          # count, label, params, (L, V)
     worst_neg = (np.inf, None, None, None)
@@ -212,6 +217,11 @@ def albedo_quadrature(na: int, nb: int):
 
 def albedo(prog, s, thetas_deg=ALBEDO_THETAS_DEG, res=ALBEDO_RES):
     """(rho (T, 3), error estimate (T, 3)) for L at each theta, phi = ALBEDO_PHI_DEG."""
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        return _albedo(prog, s, thetas_deg, res)
+
+
+def _albedo(prog, s, thetas_deg, res):
     fine = albedo_quadrature(*res)
     coarse = albedo_quadrature(res[0] // 2, res[1] // 2)
     Ls, Vs, spans = [], [], []

@@ -15,7 +15,7 @@ from . import __version__
 from .errors import BrdfxError
 
 # modules that define add_commands(subparsers); each sets args.func(args) -> int
-COMMAND_MODULES = ("cli_export", "cli_views", "cli_bench")
+COMMAND_MODULES = ("cli_export", "cli_views", "cli_bench", "cli_eval")
 
 # (module, function): each takes (out_dir, args) and returns a list of summary lines
 DEMO_STEPS = (("cli_export", "demo_step"), ("cli_views", "demo_figures"), ("cli_views", "demo_claims"),

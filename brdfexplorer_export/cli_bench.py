@@ -154,26 +154,37 @@ def dump_json(data: dict) -> str:
 # ---------------------------------------------------------------- the bench
 
 def _static_ops(v: variants.Variant):
-    """Operation counts by class from the evaluator's AST (glsl/opcount.py), or None."""
+    """Operation counts by class of the variant's lobe function, from the NumPy
+    evaluator's syntax tree (glsl/opcount.py), or None where that is not available."""
     try:
-        from .glsl import opcount
+        from .glsl.opcount import op_counts
+        prog = accuracy.NumpyLobe._program(v.glsl(), v.function_name)
+        return op_counts(prog, v.function_name)
     except Exception:
         return None
-    for name in ("count_function", "count_source", "count"):
-        fn = getattr(opcount, name, None)
-        if fn is None:
-            continue
-        try:
-            res = fn(v.glsl(), v.function_name)
-        except TypeError:
-            try:
-                res = fn(v.glsl())
-            except Exception:
-                return None
-        except Exception:
-            return None
-        return dict(res) if hasattr(res, "items") else res
-    return None
+
+
+def _file_static_ops(v: variants.Variant):
+    """The same for the variant's whole exported BRDF() at the bench's parameters."""
+    try:
+        from . import export
+        from .evaluation import open_brdf
+        from .glsl.opcount import op_counts
+        prog = open_brdf(export.build(v.spec()), backend="numpy")
+        return op_counts(prog, "BRDF", params={"divide_by_NdotL": False})
+    except Exception:
+        return None
+
+
+OPS_SHORT = (("add_mul_fma", "+*"), ("div_rcp", "/"), ("sqrt_rsqrt", "sqrt"),
+             ("transcendental", "T"), ("rounding", "rnd"), ("compare_select", "?"),
+             ("convert", "cvt"), ("table_lookup", "[]"), ("branch", "br"))
+
+
+def format_ops(ops) -> str:
+    if not ops:
+        return "-"
+    return " ".join(f"{short}{ops[k]}" for k, short in OPS_SHORT if ops.get(k))
 
 
 def literal_errors(v: variants.Variant, evaluate, f64, ns, quick) -> list[dict]:
@@ -189,6 +200,38 @@ def literal_errors(v: variants.Variant, evaluate, f64, ns, quick) -> list[dict]:
     return rows
 
 
+def crosscheck(v: variants.Variant, gl_eval, np_eval, ns=accuracy.REPORT_N) -> list[dict]:
+    """How closely the NumPy evaluator in float32 predicts the compiled GLSL: the max
+    |f_gl - f_numpy32| over the c grid, per n (both run the exported GLSL text)."""
+    rows = []
+    for n in accuracy.variant_ns(v, ns):
+        c = accuracy.c_grid(n, quick=True)
+        nn = np.full(c.size, n)
+        a = np.asarray(gl_eval(v, c, nn, "float32"), dtype=np.float64)
+        b = np.asarray(np_eval(v, c, nn, "float32"), dtype=np.float64)
+        d = np.abs(a - b)
+        rows.append({"n": n, "max_abs_diff": float(np.nanmax(d)) if d.size else 0.0,
+                     "bit_identical": float(np.mean(a == b))})
+    return rows
+
+
+def preflight(vs: list[variants.Variant], backend: str) -> dict[str, str]:
+    """{variant id: why} for the variants whose GLSL cannot be emitted or compiled:
+    they are reported and left out instead of stopping the whole bench."""
+    failed = {}
+    ctx = bench.device_context(backend) if backend != "numpy" else None
+    for v in vs:
+        try:
+            src = v.glsl()
+            if ctx is not None:
+                bench.lobe_program(ctx, v.id, src, v.function_name)
+            else:
+                accuracy.NumpyLobe.probe(src, v.function_name)
+        except (BrdfxError, ValueError, KeyError, ImportError) as exc:
+            failed[v.id] = " ".join(str(exc).split())[:200]
+    return failed
+
+
 def run_measurements(backend: str = "llvmpipe", *, quick: bool = False,
                      repeats: int | None = None, progress=None) -> dict:
     """Everything `brdfx bench` reports, as one JSON-ready dict."""
@@ -199,8 +242,13 @@ def run_measurements(backend: str = "llvmpipe", *, quick: bool = False,
         raise BrdfxError("--repeats must be at least 3 (a median needs them)")
     prim = variants.primary_variants()
     deliv = [v for v in variants.delivery_variants() if v.id not in {p.id for p in prim}]
-    allv = prim + deliv
     t_start = time.perf_counter()
+    failed = preflight(prim + deliv, backend)
+    for key, msg in failed.items():
+        stage(f"SKIPPED {key}: {msg}")
+    prim = [v for v in prim if v.id not in failed]
+    deliv = [v for v in deliv if v.id not in failed]
+    allv = prim + deliv
     if backend == "numpy":
         if not accuracy.numpy_evaluator_works():
             raise BrdfxError("backend numpy: the NumPy GLSL evaluator "
@@ -209,7 +257,7 @@ def run_measurements(backend: str = "llvmpipe", *, quick: bool = False,
         f32_eval = f64_eval = accuracy.NumpyLobe()
         stage(f"timing {len(allv)} lobe variants in the NumPy evaluator")
         lobe_t = bench.time_numpy(allv, repeats=repeats, progress=progress)
-        lobe_iters, file_t, file_iters = None, {}, None
+        lobe_iters, file_t, file_iters, inner = None, {}, None, 1
     else:
         ctx = bench.device_context(backend)
         renderer = bench.renderer_of(ctx)
@@ -217,13 +265,14 @@ def run_measurements(backend: str = "llvmpipe", *, quick: bool = False,
         f64_eval = accuracy.float64_evaluator()
         stage(f"{renderer}: timing {len(allv)} lobe variants side by side "
               f"({repeats} rounds)")
+        inner = 3 if quick else 5
         lobe_t, lobe_iters = bench.time_lobes(ctx, allv, repeats=repeats,
-                                              target_ms=8.0 if quick else 20.0,
-                                              progress=progress)
+                                              target_ms=8.0 if quick else 12.0,
+                                              inner=inner, progress=progress)
         stage(f"timing {len(prim)} exported files whole")
         file_t, file_iters = bench.time_files(ctx, prim, repeats=repeats,
-                                              target_ms=6.0 if quick else 15.0,
-                                              progress=progress)
+                                              target_ms=6.0 if quick else 12.0,
+                                              inner=inner, progress=progress)
     ns = accuracy.n_grid(1.0, variants.FULL_RANGE[1], quick=quick)
     stage(f"errors over {len(ns)} n (1 .. 1e4) in float32 ({f32_eval.name}) and "
           f"float64 ({f64_eval.name})")
@@ -243,24 +292,29 @@ def run_measurements(backend: str = "llvmpipe", *, quick: bool = False,
             "file_cost_ns": ft.cost_ns if ft else None,
             "file_cost_vs_pow": ft.cost_vs_pow if ft else None,
             "static_ops": _static_ops(v),
+            "file_static_ops": _file_static_ops(v) if v in prim else None,
             "float64_evaluator": f64_eval.name,
             "literal_note": ("coefficients baked anew for each n; cost measured at n = "
                              f"{v.delivery.n:g}") if v.mode == "literal" else None,
             "errors": errs,
         })
+        if backend != "numpy" and v in prim and f64_eval.name == "numpy":
+            entries[-1]["numpy_float32_vs_gl"] = crosscheck(v, f32_eval, f64_eval)
         progress(f"errors: {v.id}")
     stage("stability matrix")
     cells = stability.matrix(f32_eval, f64_eval, quick=quick, progress=progress)
     mono = stability.monomial_table(f32_eval, f64_eval, quick=quick)
-    edges = stability.edge_directions(backends=("numpy",) if backend == "numpy"
-                                      else ("gl",))
+    edges = stability.edge_directions(
+        backends=("numpy",) if backend == "numpy" else
+        ("gl", "numpy") if f64_eval.name == "numpy" else ("gl",))
     curves, msweep = monomial_curves(f32_eval, quick=quick)
     pow_t = lobe_t["_pow"]
     return {
         "generator": f"{MARK} {__version__}",
         "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "backend": backend, "renderer": renderer, "quick": quick,
-        "method": {"doc": bench.__doc__.strip(), "repeats": repeats,
+        "method": {"doc": bench.__doc__.strip(), "repeats": repeats, "inner": inner,
+                   "clock": bench.default_clock(ctx) if ctx is not None else "cpu",
                    "groups": 128, "local_size": bench.LOCAL_SIZE,
                    "lobe_iters_per_lane": lobe_iters, "file_iters_per_lane": file_iters,
                    "pow_cost_ns": pow_t.cost_ns, "file_pow_cost_ns":
@@ -271,6 +325,7 @@ def run_measurements(backend: str = "llvmpipe", *, quick: bool = False,
         "stability": cells, "stability_doc": stability.__doc__.strip(),
         "monomial": mono, "monomial_sweep": msweep, "monomial_curves": curves,
         "edges": edges,
+        "failed": failed,
         "seconds": time.perf_counter() - t_start,
     }
 
@@ -328,18 +383,22 @@ def _fmt(x, spec=".2e"):
 
 def format_cost_table(res: dict) -> str:
     m = res["method"]
-    lines = [f"cost on {res['renderer']} (backend {res['backend']}): ns per evaluation, "
-             f"empty-harness baseline subtracted; x pow = ratio to pow(c, n) in the same "
+    clock = ("CPU time of the renderer's threads" if m.get("clock") == "cpu"
+             else "wall time")
+    lines = [f"cost on {res['renderer']} (backend {res['backend']}): ns per evaluation "
+             f"({clock}), empty-harness baseline subtracted, median of {m['repeats']} "
+             f"rounds; +- = interquartile range; x pow = ratio to pow(c, n) in the same "
              f"rounds (pow: {_fmt(m['pow_cost_ns'], '.3f')} ns lobe, "
              f"{_fmt(m['file_pow_cost_ns'], '.3f')} ns whole file)",
              f"{'variant':36s} {'lobe ns':>8s} {'+-':>6s} {'x pow':>6s} {'file ns':>8s} "
-             f"{'x pow':>6s}  coefficients"]
+             f"{'x pow':>6s}  {'static ops of the lobe (opcount)':34s} coefficients"]
     for e in res["methods"]:
         lines.append(f"{e['id']:36s} {_fmt(e['cost_ns'], '.3f'):>8s} "
                      f"{_fmt(e['cost_spread_ns'], '.3f'):>6s} "
                      f"{_fmt(e['cost_vs_pow'], '.2f'):>6s} "
                      f"{_fmt(e['file_cost_ns'], '.3f'):>8s} "
-                     f"{_fmt(e['file_cost_vs_pow'], '.2f'):>6s}  {e['delivery']}")
+                     f"{_fmt(e['file_cost_vs_pow'], '.2f'):>6s}  "
+                     f"{format_ops(e.get('static_ops')):34s} {e['delivery']}")
     return "\n".join(lines)
 
 
@@ -378,8 +437,12 @@ def write_outputs(res: dict, folder: str, json_path: str | None) -> list[str]:
     written.append(os.path.join(folder, "bench.txt"))
     st = [stability.format_matrix(res["stability"], p) for p in ("float32", "float64")]
     st.append(stability.format_matrix(res["stability"], "float32", "epicenter_max_rel"))
-    if res["edges"]:
-        st.append(stability.format_edges(res["edges"]))
+    st.append(stability.format_at_q(res["stability"], "float32"))
+    for backend, precision in (("gl", "float32"), ("numpy", "float32"),
+                               ("numpy", "float64")):
+        text = stability.format_edges(res["edges"], backend, precision)
+        if text:
+            st.append(text)
     st.append(stability.format_monomial(res["monomial"]))
     atomic_write(os.path.join(folder, "stability.txt"), head + "\n\n".join(st) + "\n")
     written.append(os.path.join(folder, "stability.txt"))
@@ -390,10 +453,12 @@ def write_outputs(res: dict, folder: str, json_path: str | None) -> list[str]:
         atomic_write(json_path, data)
         written.append(json_path)
     prim = [e for e in res["methods"] if e["primary"]]
-    extra = [e for e in res["methods"] if not e["primary"] and e["mode"] != "literal"]
+    extra = [e for e in res["methods"] if not e["primary"]]
     written.append(charts.pareto_chart(prim + extra, os.path.join(folder, "pareto.png"),
                                        title=f"error against measured cost, "
-                                       f"{res['renderer']}", mark=MARK))
+                                       f"{res['renderer']} (literal variants: "
+                                       f"coefficients baked per n, errors at n = "
+                                       f"1, 10, 25, 100, 256, 1000, 1e4)", mark=MARK))
     written.append(charts.stability_heatmap(res["stability"],
                                             os.path.join(folder, "stability.png"),
                                             mark=MARK))
@@ -422,7 +487,9 @@ def run_bench(args) -> int:
     print(f"\nwrote {', '.join(written)} ({res['seconds']:.0f} s)", file=out)
     if json_path == "-":
         sys.stdout.write(dump_json(res))
-    return 0
+    for key, msg in res["failed"].items():
+        print(f"brdfx: {key} was not measured: {msg}", file=sys.stderr)
+    return 1 if res["failed"] else 0
 
 
 def demo_step(out_dir, args) -> list[str]:

@@ -61,14 +61,15 @@ def selected_specs(args) -> list[export.ExportSpec]:
         raise BrdfxError("--name needs exactly one --method")
     if args.n is not None and args.coefficients not in (None, "literal"):
         raise BrdfxError("--n is the fixed n of --coefficients literal")
-    mode = args.coefficients or ("literal" if args.n is not None else "table")
-    try:
-        delivery = lobes.Delivery(mode=mode, n_range=tuple(args.n_range or (1.0, 256.0)),
-                                  n=args.n, form=args.form or "stable")
-    except ValueError as exc:
-        raise BrdfxError(str(exc)) from None
     specs = []
     for name in args.method:
+        mode = args.coefficients or ("literal" if args.n is not None
+                                     else lobes.default_mode(lobes.get(name)))
+        try:
+            delivery = lobes.Delivery(mode=mode, n_range=tuple(args.n_range or (1.0, 256.0)),
+                                      n=args.n, form=args.form or "stable")
+        except ValueError as exc:
+            raise BrdfxError(str(exc)) from None
         stem = args.name or _stem(name, delivery, args.argument)
         specs.append(export.ExportSpec(stem, (name,), delivery, argument=args.argument))
     return specs
@@ -80,7 +81,7 @@ def _stem(name: str, d: lobes.Delivery, argument) -> str:
         stem += "_wide" if d.n_range == export.WIDE else f"_n{d.n_range[0]:g}-{d.n_range[1]:g}"
     if d.mode == "literal":
         stem += f"_literal_n{d.n:g}"
-    elif d.mode == "closed-form":
+    elif d.mode == "closed-form" and d.mode != lobes.default_mode(lobes.get(name)):
         stem += "_closed_form"
     if d.form == "paper":
         stem += "_monomial"

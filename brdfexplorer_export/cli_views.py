@@ -159,6 +159,8 @@ def _reference_series(kind, path, bf, settings, curve, args, i):
     """Dashed float64 reference and dotted exact lobe for a generated file."""
     fm = references.file_method(bf)
     if fm is None:
+        print(f"note: {path}: no '# method:' header naming a registry method; "
+              "no reference drawn")
         return []
     out = []
     L = np.broadcast_to(curve.L, curve.V.shape)

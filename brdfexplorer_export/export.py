@@ -7,6 +7,7 @@ divide_by_NdotL off a file returns exactly vec3(lobe).
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass, field
 
@@ -106,7 +107,7 @@ def build(spec: ExportSpec) -> BrdfFile:
     for m in methods:
         if spec.delivery.form not in m.forms:
             raise BrdfxError(f"method {m.name} has no {spec.delivery.form!r} form")
-        if m.has_coefficients and spec.delivery.mode not in m.modes:
+        if m.has_coefficients and spec.delivery.mode not in m.modes and not spec.compare:
             raise BrdfxError(f"method {m.name} has no {spec.delivery.mode} coefficients "
                              f"(it has: {', '.join(m.modes)}); its coefficients are fitted, "
                              "not in closed form")
@@ -119,7 +120,10 @@ def build(spec: ExportSpec) -> BrdfFile:
     for m in methods:
         if spec.compare and m.baseline:
             continue
-        g = m.glsl(m, d)
+        # a comparison uses each method's own default where it lacks the file's mode
+        own = d if not m.has_coefficients or d.mode in m.modes else \
+            dataclasses.replace(d, mode=lobes.default_mode(m))
+        g = m.glsl(m, own)
         for key, text in g.blocks:
             blocks.setdefault(key, text)
         functions.append(g.function)
@@ -157,8 +161,10 @@ def standard_specs() -> list[ExportSpec]:
     the coefficient-delivery and paper-faithful variants and the comparisons."""
     specs = []
     for m in lobes.METHODS:
-        specs.append(ExportSpec(m.name, (m.name,)))
-        specs.append(ExportSpec(m.name + "_wide", (m.name,), lobes.Delivery(n_range=WIDE)))
+        mode = lobes.default_mode(m)
+        specs.append(ExportSpec(m.name, (m.name,), lobes.Delivery(mode=mode)))
+        specs.append(ExportSpec(m.name + "_wide", (m.name,),
+                                lobes.Delivery(mode=mode, n_range=WIDE)))
     specs += [
         ExportSpec("paper_combined_closed_form", ("paper_combined",),
                    lobes.Delivery(mode="closed-form", n_range=WIDE)),

@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 
-from . import lobemath, lobes, measure, plots, references, views
+from . import lobemath, lobes, measure, plots, views
 from .errors import BrdfxError
 
 N_FIG = 25.0
@@ -66,7 +66,7 @@ def figure2(src, path, force):
     ax.plot(X_DEG, exact, color="black", lw=2, label=f"cos^n x, n = {N_FIG:g}")
     ax.plot(X_DEG, f32, color=plots.color(0), lw=1.6,
             label="cubic f: paper_cubic.brdf (float32)")
-    ax.plot(X_DEG, f64, color="white", lw=0.6, ls="--", label="cubic f: float64 reference")
+    ax.plot(X_DEG, f64, color="black", lw=0.7, ls=(0, (3, 3)), label="cubic f: float64 reference")
     ax.axvline(t, color="0.4", lw=0.8, ls=":")
     ax.axhline(0.5, color="0.4", lw=0.8, ls=":")
     ax.axhline(0, color="black", lw=0.6)
@@ -144,7 +144,7 @@ def figure4(src, path, force):
     j = int(np.argmax(f32))
     ax.plot(X_DEG, ex, color="black", lw=2, label="cos^n x")
     ax.plot(X_DEG, f32, color=plots.color(0), lw=1.6, label="f: paper_cubic.brdf")
-    ax.plot(X_DEG, f64, color="white", lw=0.6, ls="--")
+    ax.plot(X_DEG, f64, color="black", lw=0.7, ls=(0, (3, 3)))
     ax.axvline(_t_deg(N_FIG), color="0.4", lw=0.8, ls=":")
     _axes_lobe(ax, f"(a) n = {N_FIG:g}: f below t rises to {f32[j]:.1f}")
     ax.legend(fontsize=8, loc="upper right")
@@ -269,7 +269,6 @@ def figures(src, folder, fmt="png", force=False) -> list[str]:
 
 
 def run_figures(args) -> int:
-    from .claims import _compute_or_explain  # noqa: F401  (same backend errors)
     src = measure.source(args.brdfs, args.backend)
     try:
         lines = figures(src, args.output, args.format, args.force)
@@ -288,5 +287,3 @@ def demo_step(out_dir, args) -> list[str]:
                     getattr(args, "force", False))
     return [f"paper's figures in {os.path.join(out_dir, 'figures')}:"] + lines
 
-
-__all__ = ["figures", "FIGURES", "references"]

@@ -22,8 +22,7 @@ class GLUnavailable(RuntimeError):
 
 
 @functools.lru_cache(maxsize=1)
-def context():
-    """The shared standalone context (EGL; llvmpipe here, a GPU where one is present)."""
+def _create_context():
     try:
         import moderngl
     except ImportError as exc:
@@ -34,7 +33,19 @@ def context():
         raise GLUnavailable(f"no EGL OpenGL context: {exc}") from None
     # a standalone EGL context has no default framebuffer, and a draw call (even one
     # with rasterizer discard, as transform feedback uses) fails without one
-    ctx.simple_framebuffer((1, 1)).use()
+    ctx.brdfx_framebuffer = ctx.simple_framebuffer((1, 1))
+    ctx.brdfx_framebuffer.use()
+    return ctx
+
+
+def context():
+    """The shared standalone context (EGL; llvmpipe here, a GPU where one is present),
+    made current and with its framebuffer bound: creating another context (the bench
+    probes EGL devices) makes that one current, and other code may bind another
+    framebuffer or none in between."""
+    ctx = _create_context()
+    ctx.__enter__()  # eglMakeCurrent; moderngl keeps no stack that needs unwinding
+    ctx.brdfx_framebuffer.use()
     return ctx
 
 

@@ -137,60 +137,43 @@ def spherical_gaussian(c, n):
 
 # ---- beyond the paper (issue 6): the octave-power lobe ----
 #
-# cos^n ~ max(P(u), 0)^m with u = n (1 - c) and m = 2^j, j = min(floor(log2 n), 3):
-# P is fitted to cos^(n/m), which for n >= 8 is close to exp(-u/8) and so smooth that
-# a cubic meets it to ~1e-6; raising to the 8th power costs three multiplies. The
-# table (tools/fit_octave_lobe.py) is interpolated linearly, per octave, in n below 8
-# (steps of 1/64 below n = 2, 1/16 above) and in y = 8/n above 8 (steps of 1/32, down
-# to y = 0: n = infinity).
+# cos^n ~ max(P(u), 0)^(2^sq) with u = n (1 - c), sq = min(floor(log2 n), 3): P is
+# fitted to cos^(n/2^sq), which for n >= 8 is close to exp(-u/8) and so smooth that a
+# cubic meets it to ~1e-6 (raising to the 8th power costs three multiplies); below
+# n = 2 it is a quintic. Each coefficient of P is a polynomial in the region variable
+# x (tools/fit_octave_lobe.py fits them), so fractional n needs no table.
 
-OCTAVE_REGIONS = (  # (n_lo, n_hi, squarings, first node, cells); z = (n - lo) * cells / (hi - lo)
-    (1.0, 2.0, 0, 0, 64),
-    (2.0, 4.0, 1, 65, 32),
-    (4.0, 8.0, 2, 98, 64),
-    (8.0, math.inf, 3, 163, 32),   # here z = (1 - 8/n) * 32
+OCTAVE_REGIONS = (  # (n_lo, n_hi, squarings, degree of P in u, degree in x)
+    (1.0, 1.5, 0, 5, 4),
+    (1.5, 2.0, 0, 5, 4),
+    (2.0, 4.0, 1, 3, 4),
+    (4.0, 8.0, 2, 3, 4),
+    (8.0, math.inf, 3, 3, 3),   # x = 8 / n: x = 0 is n = infinity
 )
 
 
-def octave_region(n):
-    """(squarings, node index, weight) per element of n (n clamped to >= 1)."""
-    n = np.maximum(np.asarray(n, dtype=np.float64), 1.0)
-    sq = np.zeros(n.shape, dtype=np.int64)
-    idx = np.zeros(n.shape, dtype=np.int64)
-    w = np.zeros(n.shape)
-    for lo, hi, squarings, first, cells in OCTAVE_REGIONS:
-        sel = (n >= lo) & (n < hi)
-        if math.isinf(hi):
-            z = (1.0 - 8.0 / np.where(sel, n, 8.0)) * cells
-        else:
-            z = (n - lo) * (cells / (hi - lo))
-        i = np.minimum(np.floor(z), cells - 1).astype(np.int64)
-        sq = np.where(sel, squarings, sq)
-        idx = np.where(sel, first + i, idx)
-        w = np.where(sel, z - i, w)
-    return sq, idx, w
-
-
 def octave_clamp(n):
-    """Where u stops growing: P's first zero or turning point comes later at every
-    node (the fitting tool asserts it), so the lobe stays non-increasing; below n = 8
-    P has none before c = 0 (u = n) and nothing is clamped."""
+    """Where u stops growing. Below n = 8, P has no zero or turning point before c = 0
+    (u = n) and nothing is clamped; above, P's first one comes after this (the fitting
+    tool validates that the lobe never rises), so the lobe stays non-increasing."""
     n = np.maximum(np.asarray(n, dtype=np.float64), 1.0)
     return np.where(n < 8.0, n, np.minimum(0.84 * n, 22.5))
 
 
 def octave_coefficients(n):
-    """(squarings, [p1..p5]) of the octave-power lobe for n (interpolated as in GLSL)."""
-    from .octave_table import OCTAVE_TABLE
-    table = np.asarray(OCTAVE_TABLE, dtype=np.float64)
-    sq, idx, w = octave_region(n)
-    p = table[idx] * (1.0 - w)[..., None] + table[idx + 1] * w[..., None]
-    return sq, p
+    """(squarings, p1..p5) of the octave-power lobe for scalar n >= 1 (clamped)."""
+    from .octave_table import OCTAVE_COEFFICIENTS
+    n = max(float(n), 1.0)
+    for (lo, hi, sq, _, _), rows in zip(OCTAVE_REGIONS, OCTAVE_COEFFICIENTS):
+        if n < hi:
+            x = lo / n if math.isinf(hi) else (n - lo) / (hi - lo)
+            p = [sum(a * x ** k for k, a in enumerate(row)) for row in rows]
+            return sq, np.array(p + [0.0] * (5 - len(p)))
+    raise AssertionError("unreachable: the last region is unbounded")
 
 
 def octave_power(c, n):
-    n = np.asarray(n, dtype=np.float64)
     sq, p = octave_coefficients(n)
-    u = np.minimum(np.maximum(n, 1.0) * (1.0 - _clamp(c)), octave_clamp(n))
-    P = 1.0 + u * (p[..., 0] + u * (p[..., 1] + u * (p[..., 2] + u * (p[..., 3] + u * p[..., 4]))))
-    return np.maximum(P, 0.0) ** (2.0 ** sq)
+    u = np.minimum(max(float(n), 1.0) * (1.0 - _clamp(c)), octave_clamp(n))
+    P = 1.0 + u * (p[0] + u * (p[1] + u * (p[2] + u * (p[3] + u * p[4]))))
+    return np.maximum(P, 0.0) ** (2 ** sq)

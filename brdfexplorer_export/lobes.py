@@ -217,8 +217,16 @@ def _glsl_combined(m: Method, d: Delivery) -> Glsl:
                               + _TAIL_T)
 
 
+def _poly(coeffs, var: str) -> str:
+    """Horner form of sum(coeffs[k] var^k) with float32-exact literals."""
+    text = glsl_float(coeffs[-1])
+    for a in reversed(coeffs[:-1]):
+        text = f"{glsl_float(a)} + {var} * ({text})"
+    return text
+
+
 def _octave_block(d: Delivery) -> tuple[str, str]:
-    """The octave-power coefficients: a table over per-octave nodes, or baked for one n."""
+    """The octave-power coefficients: computed from n in the shader, or baked for one n."""
     names = ("p1", "p2", "p3", "p4", "p5")
     outs = ", ".join(f"out float {v}" for v in names) + ", out float ucap, out int sq"
     if d.mode == "literal":
@@ -229,40 +237,26 @@ def _octave_block(d: Delivery) -> tuple[str, str]:
         body += (f"    ucap = {glsl_float(lobemath.octave_clamp(float(d.n)))};\n"
                  f"    sq = {int(sq)};\n")
         return fname, f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
-    from .octave_table import OCTAVE_TABLE
-    table = np.asarray(OCTAVE_TABLE, dtype=np.float64)
-    first_cubic = lobemath.OCTAVE_REGIONS[1][3]
-    fname = "brdfx_octave_table"
-    # the lowest octave (quintic) and the others (cubic) in separate arrays, so that
-    # n >= 2 reads three arrays only
-    text = "".join(glsl_array(f"BRDFX_OCTAVE_Q{j + 1}", table[:first_cubic, j]) for j in range(5))
-    text += "".join(glsl_array(f"BRDFX_OCTAVE_C{j + 1}", table[first_cubic:, j]) for j in range(3))
-    lo, hi, _, _, cells = lobemath.OCTAVE_REGIONS[0]
-    body = ("    // nodes per octave (n < 8) and in y = 8/n (n >= 8, down to n = infinity),\n"
-            "    // linear interpolation between nodes; the lobe is P^(2^sq)\n"
-            "    float m = max(n, 1.0);\n    float z, w;\n    int i;\n"
-            f"    if (m < {glsl_float(hi)}) {{\n"
-            f"        z = (m - {glsl_float(lo)}) * {glsl_float(cells / (hi - lo))};\n"
-            f"        i = min(int(z), {cells - 1});\n        w = z - float(i);\n")
-    body += "".join(f"        {v} = mix(BRDFX_OCTAVE_Q{j + 1}[i], BRDFX_OCTAVE_Q{j + 1}[i + 1], w);\n"
-                    for j, v in enumerate(names))
-    body += "        ucap = m;\n        sq = 0;\n        return;\n    }\n    int first, cells;\n"
-    for k, (lo, hi, sq, first, cells) in enumerate(lobemath.OCTAVE_REGIONS[1:]):
+    from .octave_table import OCTAVE_COEFFICIENTS
+    fname = "brdfx_octave_closed"
+    body = ("    // each coefficient of P is a polynomial in the region variable x, fitted\n"
+            "    // by tools/fit_octave_lobe.py: any fractional n gets its own coefficients\n"
+            "    float m = max(n, 1.0);\n    float x;\n"
+            "    p4 = 0.0;\n    p5 = 0.0;\n    ucap = m;\n")
+    regions = lobemath.OCTAVE_REGIONS
+    for k, ((lo, hi, sq, _, _), rows) in enumerate(zip(regions, OCTAVE_COEFFICIENTS)):
         if math.isinf(hi):
-            head, z = "    else {", f"(1.0 - {glsl_float(lo)} / m) * {glsl_float(cells)}"
+            body += f"    else {{\n        x = {glsl_float(lo)} / m;\n"
         else:
-            head = f"    {'if' if k == 0 else 'else if'} (m < {glsl_float(hi)}) {{"
-            z = f"(m - {glsl_float(lo)}) * {glsl_float(cells / (hi - lo))}"
-        body += (f"{head} z = {z}; first = {first - first_cubic}; cells = {cells}; "
-                 f"sq = {sq}; }}\n")
-    body += ("    i = min(int(z), cells - 1);\n    w = z - float(i);\n    i += first;\n")
-    body += "".join(f"    {v} = mix(BRDFX_OCTAVE_C{j + 1}[i], BRDFX_OCTAVE_C{j + 1}[i + 1], w);\n"
-                    for j, v in enumerate(names[:3]))
-    body += ("    p4 = 0.0;\n    p5 = 0.0;\n"
-             "    // past P's first zero or turning point (checked at every node by the\n"
-             "    // fitting tool) u stops growing, so the lobe stays non-increasing\n"
-             "    ucap = m < 8.0 ? m : min(0.84 * m, 22.5);\n")
-    return fname, text + f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
+            body += (f"    {'if' if k == 0 else 'else if'} (m < {glsl_float(hi)}) {{\n"
+                     f"        x = (m - {glsl_float(lo)}) * {glsl_float(1 / (hi - lo))};\n")
+        body += "".join(f"        {v} = {_poly(row, 'x')};\n" for v, row in zip(names, rows))
+        if math.isinf(hi):
+            body += ("        // P's first zero or turning point comes later (validated by\n"
+                     "        // the fitting tool): the lobe stays non-increasing\n"
+                     "        ucap = min(0.84 * m, 22.5);\n")
+        body += f"        sq = {sq};\n    }}\n"
+    return fname, f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
 
 
 def _glsl_octave(m: Method, d: Delivery) -> Glsl:
@@ -272,8 +266,9 @@ def _glsl_octave(m: Method, d: Delivery) -> Glsl:
             f"    {fname}(n, p1, p2, p3, p4, p5, ucap, sq);\n"
             "    float u = min(max(n, 1.0) * (1.0 - c), ucap);\n"
             "    float p = max(1.0 + u * (p1 + u * (p2 + u * (p3 + u * (p4 + u * p5)))), 0.0);\n"
-            "    if (sq > 0)\n        p *= p;\n    if (sq > 1)\n        p *= p;\n"
-            "    if (sq > 2)\n        p *= p;\n    return p;\n}\n")
+            "    // the power 2^sq by squaring, selected without branching\n"
+            "    float pp = p * p;\n    float pppp = pp * pp;\n"
+            "    return sq == 0 ? p : (sq == 1 ? pp : (sq == 2 ? pppp : pppp * pppp));\n}\n")
     return Glsl(((fname, block),), func)
 
 
@@ -310,11 +305,16 @@ METHODS: tuple[Method, ...] = (
            _simple(f"exp2(n * {_LOG2E} * (c - 1.0))"), cost_class="one exp2"),
     Method("octave_power", "octave power: max(P(n (1 - c)), 0)^(2^j), P fitted per octave",
            lobemath.octave_power, _glsl_octave, has_coefficients=True,
-           modes=("literal", "table"), n_min=1.0,
+           modes=("literal", "closed-form"), n_min=1.0,
            cost_class="5 fma + up to 3 squarings, no division"),
 )
 
 BY_NAME = {m.name: m for m in METHODS}
+
+
+def default_mode(method: Method) -> str:
+    """The coefficient delivery a method's files use unless told: the paper's table."""
+    return "table" if "table" in method.modes else method.modes[-1]
 
 
 def get(name: str) -> Method:

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import export, lobemath, lobes, references, views
+from . import export, lobemath, lobes, references
 from .brdffile import load_file, loads_file
 from .errors import BrdfxError
 
@@ -198,12 +198,3 @@ def lobe_curve(src: Source, stem: str, n: float, c):
     bf, prog = src.file(stem)
     v32, _ = references.file_lobe(prog, bf, c, n)
     return v32.astype(np.float64), lobes.get(stem).reference(np.asarray(c), n)
-
-
-def polar_setup(src: Source, stem: str):
-    bf, prog = src.file(stem)
-    return bf, prog
-
-
-__all__ = ["Source", "source", "epicenter_sweep", "band_sweep", "largest_n_holding",
-           "lobe_curve", "views"]

@@ -150,13 +150,23 @@ def matrix(gl_eval, f64_eval, variants=None, *, quick: bool = False,
     for i, v in enumerate(variants):
         for precision, ev in (("float32", gl_eval), ("float64", f64_eval)):
             for n in STABILITY_N:
-                cells.append(cell(ev, v, n, precision, quick=quick))
+                try:
+                    cells.append(cell(ev, v, n, precision, quick=quick))
+                except (BrdfxError, KeyError) as exc:
+                    cells.append({"variant": v.id, "n": n, "precision": precision,
+                                  "evaluator": ev.name,
+                                  "status": f"failed: {' '.join(str(exc).split())[:160]}"})
             if isinstance(ev, accuracy.ReferenceLobe) and v.delivery is not None:
                 cells.append({"variant": v.id, "n": SLIDER, "precision": precision,
                               "evaluator": ev.name, "status": "not run: interpolated "
                               "coefficients in float64 need the NumPy evaluator"})
             else:
-                cells.append(slider_cell(ev, v, precision, quick=quick))
+                try:
+                    cells.append(slider_cell(ev, v, precision, quick=quick))
+                except (BrdfxError, KeyError) as exc:
+                    cells.append({"variant": v.id, "n": SLIDER, "precision": precision,
+                                  "evaluator": ev.name,
+                                  "status": f"failed: {' '.join(str(exc).split())[:160]}"})
         if progress:
             progress(f"stability {i + 1}/{len(variants)}: {v.id}")
     return cells
@@ -167,6 +177,8 @@ def flags(cell: dict) -> str:
     st = cell.get("status", "")
     if st.startswith("refused"):
         return "R"
+    if st.startswith("failed"):
+        return "F"
     if st.startswith("not run"):
         return "."
     f = ""
@@ -188,16 +200,41 @@ def format_matrix(cells: list[dict], precision: str, metric: str = "lobe_max_abs
         if c["precision"] == precision and c["variant"] not in rows:
             rows.append(c["variant"])
     by = {(c["variant"], c["n"]): c for c in cells if c["precision"] == precision}
-    head = f"{'variant':34s}" + "".join(f"{_ncol(n):>11s}" for n in cols)
+    head = f"{'variant':38s}" + "".join(f"{_ncol(n):>11s}" for n in cols)
     lines = [f"{precision}: {metric} (flags: N NaN/inf, - negative, M not monotonic, "
-             f"C clamped, R refused, . not run)", head]
+             f"C clamped, R refused, F failed, . not run)", head]
     for r in rows:
-        line = f"{r:34s}"
+        line = f"{r:38s}"
         for n in cols:
             c = by.get((r, n), {})
             val = c.get(metric)
             txt = "" if val is None else ("inf" if not math.isfinite(val) else f"{val:.1e}")
             line += f"{(txt + flags(c)):>11s}"
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def format_at_q(cells: list[dict], precision: str = "float32",
+                ns=(2.0, 10.0, 256.0, 1000.0, 1e4)) -> str:
+    """f at c = q exactly (cos^n = 0.5 there) and the largest step between q and its
+    neighbouring representable c: a joint that is not continuous shows here."""
+    lines = [f"{precision}: f(q) - 0.5 / largest step at q (q = 0.5^(1/n) rounded to "
+             f"{precision}; neighbours one ulp away)",
+             f"{'variant':38s}" + "".join(f"{_ncol(n):>22s}" for n in ns)]
+    rows = []
+    for c in cells:
+        if c["precision"] == precision and c["variant"] not in rows:
+            rows.append(c["variant"])
+    by = {(c["variant"], c["n"]): c for c in cells if c["precision"] == precision}
+    for r in rows:
+        line = f"{r:38s}"
+        for n in ns:
+            c = by.get((r, n), {})
+            if "value_at_q" in c:
+                txt = f"{c['value_at_q'] - 0.5:+.1e} / {c['jump_at_q']:.1e}"
+            else:
+                txt = flags(c) or "-"
+            line += f"{txt:>22s}"
         lines.append(line)
     return "\n".join(lines)
 
@@ -237,8 +274,9 @@ def edge_directions(backends=("gl",), ns=(1.0, 100.0), precision_of=None) -> lis
     rows = []
     L = np.stack([c[1] for c in EDGE_CASES])
     V = np.stack([c[2] for c in EDGE_CASES])
+    specs = {s.stem: s for s in export.standard_specs()}
     for m in lobes.METHODS:
-        bf = export.build(export.ExportSpec(m.name, (m.name,)))
+        bf = export.build(specs.get(m.name) or export.ExportSpec(m.name, (m.name,)))
         for backend in backends:
             precisions = ("float32",) if backend == "gl" else ("float32", "float64")
             try:
@@ -266,12 +304,16 @@ def edge_directions(backends=("gl",), ns=(1.0, 100.0), precision_of=None) -> lis
     return rows
 
 
-def format_edges(rows: list[dict]) -> str:
-    """One line per case x divide_by_NdotL: the methods' values (float32, GL, n = 100)."""
+def format_edges(rows: list[dict], backend: str = "gl", precision: str = "float32") -> str:
+    """One line per case x divide_by_NdotL: the methods' values at n = 100."""
     methods = [m.name for m in lobes.METHODS]
-    sel = [r for r in rows if r.get("backend") == "gl" and r.get("n") == 100.0]
-    lines = ["edge directions, exported files (default table 1..256), float32 on the GL "
-             "device, n = 100, green channel:",
+    sel = [r for r in rows if r.get("backend") == backend and r.get("n") == 100.0
+           and r.get("precision") == precision]
+    if not sel:
+        return ""
+    where = "on the GL device" if backend == "gl" else "in the NumPy evaluator"
+    lines = [f"edge directions, the exported files brdfs/<method>.brdf, {precision} {where}, "
+             "n = 100, green channel:",
              f"{'case':40s} {'/N.L':>5s} " + " ".join(f"{m[:10]:>10s}" for m in methods)]
     for name, _, _ in EDGE_CASES:
         for div in (True, False):

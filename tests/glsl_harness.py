@@ -6,14 +6,19 @@ channel):
 - ATOL = 1e-6, RTOL = 1e-5: a few float32 ulps (llvmpipe may fuse a*b+c, reorder).
 - |ev - ev64|: how far float32 rounding alone moves this lane (cancellation,
   ill-conditioned formulas); SPREAD = 4.
-- dev: the largest change of the float64 result when every transcendental built-in
-  (acos, pow, exp, ...) is nudged by the error Mesa's implementation has (measured;
-  compile.GPU_ERROR, e.g. acos +-4e-4 absolute, pow 3e-6 relative), with random signs
-  per call site, over NPERT runs; PERT = 2. This lets a shader that amplifies acos'
+- dev: the largest change of the float64 result when every float operation is nudged
+  by one float32 rounding and every transcendental built-in (acos, pow, exp, ...) by
+  the error Mesa's implementation has (measured; compile.OP_ERROR, GPU_ERROR: e.g.
+  acos +-4e-4 absolute, pow (3e-6 + 1.4e-7 |y|) relative), over NPERT runs: all
+  nudges up, all down, then random signs per call site; PERT = 2. This lets a shader that amplifies acos'
   error (pow(cos(acos(x) - ...), 100)) differ as much as the error model explains,
   and no more.
-Non-finite results must match in kind (NaN / +inf / -inf). No fraction of lanes is
-excused: one lane outside the bound fails the test.
+Non-finite results must match in kind (NaN / +inf / -inf) on every random lane.
+On the few fixed edge lanes (L = V = N, grazing, L = -V so that H = normalize(0))
+a non-finite value on one side may meet anything on the other, because GLSL leaves
+those results undefined and llvmpipe's pow differs there from IEEE and GPUs (it
+returns 0 for pow(0, -4.0) and pow(NaN, 5.0), measured); finite results on the edge
+lanes must still agree. No fraction of lanes is excused: one lane outside fails.
 """
 from __future__ import annotations
 
@@ -23,7 +28,7 @@ ATOL = 1e-6
 RTOL = 1e-5
 SPREAD = 4.0
 PERT = 2.0
-NPERT = 3
+NPERT = 6
 
 
 def unit_vectors(rng, n, hemisphere=True):
@@ -48,14 +53,17 @@ def random_params(rng, parameters):
     return out
 
 
-def compare(ev32, ev64, gl, dev=0.0):
-    """Indices of lanes that break the tolerance policy."""
+def compare(ev32, ev64, gl, dev=0.0, edge=None):
+    """Indices of lanes that break the tolerance policy (edge: bool mask of the
+    edge lanes, where undefined non-finite results need not match)."""
     ev32 = np.asarray(ev32, np.float64)
     ev64 = np.asarray(ev64, np.float64)
     gl = np.asarray(gl, np.float64)
     dev = np.nan_to_num(np.asarray(dev, np.float64), nan=0.0, posinf=np.inf)
     fin = np.isfinite(ev32) & np.isfinite(gl)
     kind_ok = np.where(fin, True, (np.isnan(ev32) & np.isnan(gl)) | (ev32 == gl))
+    if edge is not None:
+        kind_ok |= np.asarray(edge)[:, None] & ~fin
     with np.errstate(invalid="ignore"):
         spread = np.where(np.isfinite(ev64), np.abs(ev32 - ev64), np.inf)
         tol = (ATOL + RTOL * np.maximum(np.abs(gl), np.abs(ev32)) + SPREAD * spread
@@ -66,10 +74,19 @@ def compare(ev32, ev64, gl, dev=0.0):
     return lanes
 
 
+# edge directions appended to every run: normal incidence, grazing, L = V, L = -V
+# (H = normalize(0) is NaN), and directions just below the surface
+_EDGE = np.array([
+    [[0, 0, 1], [0, 0, 1]], [[1, 0, 0], [-1, 0, 0]], [[1, 0, 0], [1, 0, 0]],
+    [[0.6, 0, 0.8], [-0.6, 0, -0.8]], [[0, 1, 0], [0, 0, 1]], [[0.6, 0, 0.8], [0.6, 0, 0.8]],
+    [[0.6, 0, -0.8], [0, 0.6, 0.8]], [[0, 0, -1], [0, 0, 1]], [[0.8, 0.6, 0], [0, 0, 1]],
+], dtype=np.float32)
+
+
 def crosscheck(brdf, glprog, rng, n=2000, hemisphere=True, params=None, frame=False):
     """Run both backends on the same random inputs; return (lanes that fail, inputs)."""
-    L = unit_vectors(rng, n, hemisphere)
-    V = unit_vectors(rng, n, hemisphere)
+    L = np.concatenate([unit_vectors(rng, n - len(_EDGE), hemisphere), _EDGE[:, 0]])
+    V = np.concatenate([unit_vectors(rng, n - len(_EDGE), hemisphere), _EDGE[:, 1]])
     if frame:   # random orthonormal frames too, for test shaders that use N, X, Y
         N = unit_vectors(rng, n, False)
         X = np.cross(N, unit_vectors(rng, n, False))
@@ -88,4 +105,6 @@ def crosscheck(brdf, glprog, rng, n=2000, hemisphere=True, params=None, frame=Fa
             dev = np.fmax(dev, np.abs(pert - ev64))
     full = [np.broadcast_to(np.asarray(d, np.float32), (n, 3)) for d in dirs]
     gl = glprog.evaluate(*full, params=params)
-    return compare(ev32, ev64, gl, dev), (full, params, ev32, ev64, gl)
+    edge = np.zeros(n, dtype=bool)
+    edge[n - len(_EDGE):] = True
+    return compare(ev32, ev64, gl, dev, edge), (full, params, ev32, ev64, gl)

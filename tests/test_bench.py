@@ -294,3 +294,24 @@ def test_export_auto_writes_only_the_winner(ctx, small_registry, tmp_path, capsy
     assert "fixed at 100" in text or "n range" in text
     assert cli.main(["export", "--auto", "--method", "schlick", "-o", str(out)]) == 2
     assert cli.main(["export", "--tolerance", "0.1", "-o", str(out)]) == 2
+
+
+def test_bench_skips_a_method_that_does_not_compile(ctx, small_registry, monkeypatch,
+                                                     tmp_path, capsys):
+    broken = dataclasses.replace(
+        SLOW, name="broken",
+        glsl=lambda m, d: lobes.Glsl((), "float lobe_broken(float c, float n)\n"
+                                         "{\n    return undefined_thing;\n}\n"))
+    monkeypatch.setattr(lobes, "METHODS", lobes.METHODS + (broken,))
+    monkeypatch.setattr(lobes, "BY_NAME", {**lobes.BY_NAME, "broken": broken})
+    failed = __import__("brdfexplorer_export.cli_bench", fromlist=["x"]).preflight(
+        variants.all_variants(), "llvmpipe")
+    assert list(failed) == ["broken"] and "undefined_thing" in failed["broken"]
+
+
+def test_bench_unwritable_output_is_one_line_exit_2(tmp_path, capsys):
+    target = tmp_path / "file"
+    target.write_text("x")
+    assert cli.main(["bench", "--quick", "-o", str(target / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("brdfx: error:") and err.count("\n") == 1

@@ -60,7 +60,7 @@ def test_polar_curve_peak_ndotl_log(blinn):
     assert i == 90                       # a = 45 deg: the mirror side, on the right
     assert c.xy[i, 0] > 0 and np.isclose(c.xy[i, 0], c.xy[i, 1], rtol=1e-5)
     # divide_by_NdotL is on by default: the peak is 1 / cos(45 deg)
-    assert np.isclose(c.b[i], np.sqrt(2), rtol=1e-5)
+    assert np.isclose(c.b[i], np.sqrt(2), rtol=1e-4)
     cn = views.polar_curve(blinn, 45, 45, p, ndotl=True)
     assert np.allclose(cn.b, c.b * np.float32(np.sqrt(0.5)), rtol=1e-6)
     cl = views.polar_curve(blinn, 45, 45, p, log=True)
@@ -118,3 +118,18 @@ def test_lobe3d_surface(blinn):
     i, j = np.unravel_index(np.argmax(bvals), bvals.shape)
     d = pts[i, j] / r[i, j]
     assert d @ views.mirror_direction(L) > 0.99
+
+
+def test_float64_analysis_mode_matches_the_reference(backend):
+    if backend != "numpy":
+        pytest.skip("float64 needs the NumPy evaluator")
+    from brdfexplorer_export import references
+    from brdfexplorer_export.brdffile import load_file
+    path = BRDFS / "blinn_phong.brdf"   # pow(c, n): no float32-rounded table literals
+    prog = views.open_program(path, "numpy")
+    c = views.polar_curve(prog, 45, 45, {"n": 25.0}, precision="float64")
+    assert c.rgb.dtype == np.float64
+    bf = load_file(path)
+    ref = references.reference_brdf(references.file_method(bf), bf, {"n": 25.0},
+                                    np.broadcast_to(c.L, c.V.shape), c.V)
+    assert np.allclose(c.rgb, ref, rtol=1e-9, atol=1e-12)

@@ -3,7 +3,9 @@
 Implementations take and return lane arrays (see types.py) and never raise: where GLSL
 leaves a result undefined they give what GPUs give (documented per function below,
 checked against Mesa llvmpipe where it is not a compile-time-folding artefact):
-  pow(x, y) = exp2(y * log2(x)):  x < 0 -> NaN; pow(0, 0) -> NaN; pow(0, y < 0) -> +inf
+  pow(x, y) = exp2(y * log2(x)):  x < 0 -> NaN; pow(0, 0) -> NaN; pow(0, y < 0) -> +inf;
+    pow(1, NaN) = pow(NaN, 0) = NaN (C and NumPy say 1); a constant exponent 1, 2 or 4
+    or base 2 is rewritten first (compile.py), as GPU compilers do
   sqrt/inversesqrt/log/log2 of negatives -> NaN, of 0 -> 0 / +inf / -inf
   asin/acos(|x| > 1), acosh(x < 1), atanh(|x| >= 1) -> NaN (or +-inf at atanh(+-1))
   min/max/clamp ignore a NaN operand (IEEE maxNum, as llvmpipe and GPUs do)
@@ -49,11 +51,15 @@ def _dot(a, b):
 
 def _pow(x, y):
     r = np.power(x, y)
-    zero = x == 0
-    # GPUs compute exp2(y * log2(x)); NumPy's C pow differs at these points
-    r = np.where(x < 0, np.nan, r)
-    return np.where(zero & (y == 0), np.nan, np.where(zero & (y < 0), np.inf, r)).astype(
-        r.dtype, copy=False)
+    # GPUs compute exp2(y * log2(x)); C's pow, which NumPy follows, differs at
+    # x < 0, x = 0 with y <= 0, and where y * log2(x) is NaN (pow(1, NaN),
+    # pow(NaN, 0), pow(1, inf), pow(inf, 0)), which C defines as 1
+    bad = (x < 0) | ((x == 0) & (y == 0))
+    if not (np.isfinite(x).all() and np.isfinite(y).all()):
+        bad |= (np.isnan(x) | np.isnan(y) | (np.isinf(y) & (x == 1))
+                | (np.isinf(x) & (y == 0)))
+    r = np.where(bad, np.nan, r)
+    return np.where((x == 0) & (y < 0), np.inf, r).astype(r.dtype, copy=False)
 
 
 def _sign(x):

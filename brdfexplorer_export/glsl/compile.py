@@ -98,6 +98,12 @@ def _shr(a, b):
     return np.right_shift(a, b & 31)
 
 
+_FLT_MIN = np.float32(1.17549435e-38)   # smallest normal float32
+_F32_ZERO = np.float32(0)
+# built-ins whose result is never subnormal when their operands are normal
+NO_SUBNORMALS = frozenset("""abs sign floor ceil trunc round roundEven min max clamp step
+sqrt inversesqrt radians degrees transpose isnan isinf cos acos""".split())
+
 FLOAT_OPS = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide}
 INT_OPS = {"+": np.add, "-": np.subtract, "*": np.multiply, "/": _idiv, "%": _imod,
            "&": np.bitwise_and, "|": np.bitwise_or, "^": np.bitwise_xor,
@@ -109,6 +115,10 @@ def _contains_ctl(stmt):
     return any(isinstance(n, (ast.Return, ast.Break, ast.Continue))
                for n in ast.walk(stmt))
 
+
+# Relative size of one float32 rounding (2^-23, an ulp at the bottom of a binade):
+# the perturb mode nudges every float operation by it.
+OP_ERROR = 2.0 ** -23
 
 # An error model of float32 built-ins on a real implementation, (relative, absolute)
 # error of the result, measured against Mesa llvmpipe (its acos/asin are polynomial
@@ -126,9 +136,15 @@ GPU_ERROR = {
 
 class Compiler:
     def __init__(self, fdtype, loop_cap=LOOP_CAP, perturb=None):
-        """perturb: None, or a seed: nudge every call of a GPU_ERROR built-in by its
-        error bound, with a random sign per call site (analysis mode)."""
+        """perturb: None, or a seed for the error-bound analysis mode: every float
+        operation's result is nudged by one float32 rounding (OP_ERROR) and every
+        GPU_ERROR built-in by its error bound, all up (seed 0), all down (seed 1) or
+        with a random sign per site (other seeds), so that
+        comparing with an unperturbed float64 run shows how sensitive the shader's
+        result is to rounding and to built-in accuracy. Use with float64."""
         self.perturb = None if perturb is None else np.random.default_rng(perturb)
+        # seed 0 nudges every site up, seed 1 every site down, others at random
+        self.perturb_sign = {0: 1.0, 1: -1.0}.get(perturb, 0.0)
         self.fd = np.dtype(fdtype)
         self.loop_cap = loop_cap
         self.funcs = {}
@@ -253,14 +269,32 @@ class Compiler:
     def binop(self, op, lt, rt):
         """NumPy function computing lt op rt (operand types after conversion)."""
         if op == "*" and lt.is_matrix and rt.is_matrix:
-            return _mat_mat
-        if op == "*" and lt.is_matrix and rt.is_vector:
-            return _mat_vec
-        if op == "*" and lt.is_vector and rt.is_matrix:
-            return _vec_mat
-        if lt.base == "float" or rt.base == "float":
-            return FLOAT_OPS[op]
-        return INT_OPS[op]
+            f = _mat_mat
+        elif op == "*" and lt.is_matrix and rt.is_vector:
+            f = _mat_vec
+        elif op == "*" and lt.is_vector and rt.is_matrix:
+            f = _vec_mat
+        elif lt.base == "float" or rt.base == "float":
+            f = FLOAT_OPS[op]
+        else:
+            return INT_OPS[op]
+        return self._ftz(f) if op in ("*", "/") else f
+
+    def _ftz(self, f):
+        """f with float32 subnormal results flushed to (signed) zero, as GPUs and
+        llvmpipe do (FTZ). Only products, quotients and the built-ins that can make
+        a subnormal from normal operands are flushed: a sum of normal floats is
+        subnormal only when the operands already are. Not in float64 mode."""
+        if self.fd != np.float32:
+            return f
+
+        def ftz(*a):
+            r = f(*a)
+            small = np.abs(r) < _FLT_MIN
+            if small.any():
+                r = np.where(small, r * _F32_ZERO, r)
+            return r
+        return ftz
 
     def x_Binary(self, e):
         op = e.op
@@ -282,6 +316,8 @@ class Compiler:
         if op in ("&&", "||"):
             return self._logic(op, a, b, e.right.pure)
         f = self.binop(op, lt, rt)
+        if self.perturb is not None:
+            f = self._perturbed(f)
         return lambda fr: f(a(fr), b(fr))
 
     def _logic(self, op, a, b, pure):
@@ -343,6 +379,8 @@ class Compiler:
             return assign
         read = self.expr(e.target)
         f = self.binop(e.op[:-1], e.target.type, e.value.type)
+        if self.perturb is not None:
+            f = self._perturbed(f)
 
         def assign_op(fr):
             x = f(read(fr), v(fr))
@@ -419,7 +457,9 @@ class Compiler:
         f = target.impl
         if target.name == "pow":
             f = self._pow(e, args) or f
-        if self.perturb is not None and target.name in GPU_ERROR:
+        if target.ret.base == "float" and target.name not in NO_SUBNORMALS:
+            f = self._ftz(f)
+        if self.perturb is not None:
             f = self._perturbed(f, target.name)
         if len(args) == 1:
             a = args[0]
@@ -431,8 +471,8 @@ class Compiler:
 
     def _pow(self, e, args):
         """pow with a constant operand, rewritten as GPU compilers do (Mesa's NIR:
-        pow(x, 1) = x, pow(x, 2) = x*x, pow(x, 4) = (x*x)^2, pow(x, 0) = 1,
-        pow(2, y) = exp2(y)), so that e.g. pow(negative, 2.0) is x*x, not NaN."""
+        pow(x, 1) = x, pow(x, 2) = x*x, pow(x, 4) = (x*x)^2, pow(2, y) = exp2(y)),
+        so that e.g. pow(negative, 2.0) is x*x, not NaN."""
         x, y = e.args
         if y.const:
             v = self.expr(y)(self._dummy)
@@ -444,23 +484,28 @@ class Compiler:
                     return lambda a, b: a * a
                 if k == 4:
                     return lambda a, b: (a * a) * (a * a)
-                if k == 0:
-                    return lambda a, b: np.ones_like(a * b)
         if x.const:
             v = self.expr(x)(self._dummy)
             if np.all(v == 2):
                 return lambda a, b: np.exp2(b) + np.zeros_like(a)
         return None
 
-    def _perturbed(self, f, name):
-        rel, absolute = GPU_ERROR[name]
-        sign = float(self.perturb.choice((-1.0, 1.0)))
+    def _perturbed(self, f, name=None):
+        """f with its float results nudged: by OP_ERROR (rounding) and, for a
+        built-in in GPU_ERROR, by that error bound; one random sign per call site."""
+        rel, absolute = GPU_ERROR.get(name, (0.0, 0.0))
+        rel += OP_ERROR
+        sign = self.perturb_sign if self.perturb_sign else \
+            float(self.perturb.choice((-1.0, 1.0)))
 
         def nudged(*a):
             r = f(*a)
+            if r.dtype.kind != "f":
+                return r
             err = absolute + rel * np.abs(r)
-            if name == "pow":   # pow's error grows with |y log2 x| (exp2 of a product)
-                err = err + 2e-8 * np.abs(a[1] * np.log2(np.abs(a[0]))) * np.abs(r)
+            if name == "pow":   # exp2(y * log2(x)): log2's error near 1 times |y|
+                err = err + (1.4e-7 * np.abs(a[1])
+                             + 2e-8 * np.abs(a[1] * np.log2(np.abs(a[0])))) * np.abs(r)
             return r + sign * err
         return nudged
 

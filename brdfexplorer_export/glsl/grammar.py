@@ -159,18 +159,19 @@ def _build():
     incdec_op = pp.Regex(r"\+\+|--").set_parse_action(lambda s, l, t: (t[0], l, None))
 
     def postfix_action(s, loc, t):
+        # every postfix node is located where its whole expression starts
         node = t[0]
         for op, l, arg in t[1:]:
             if op == "[]":
-                node = ast.Index(l, node, arg)
+                node = ast.Index(loc, node, arg)
             elif op == ".":
-                node = ast.Field(l, node, arg)
+                node = ast.Field(loc, node, arg)
             elif op == "()":
                 if arg != "length":
                     _fatal(s, l, f"unsupported method call .{arg}()")
-                node = ast.ArrayLength(l, node)
+                node = ast.ArrayLength(loc, node)
             else:
-                node = ast.Postfix(l, op, node)
+                node = ast.Postfix(loc, op, node)
         return node
 
     postfix = (primary + pp.ZeroOrMore(index_op | field_op | incdec_op)

@@ -1,0 +1,32 @@
+"""`brdfx figures`: the paper's figures regenerated, each with its caption numbers."""
+import re
+
+import pytest
+
+from brdfexplorer_export import figures, plots
+from brdfexplorer_export.cli import main
+from viewhelpers import BRDFS, choose_backend, require_backend
+
+
+@pytest.fixture(scope="module")
+def backend():
+    return require_backend(choose_backend())
+
+
+def test_figures(tmp_path, capsys, backend):
+    out = tmp_path / "figs"
+    rc = main(["figures", "-o", str(out), "--backend", backend, "--brdfs", str(BRDFS)])
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert rc == 0 and len(lines) == 5
+    for k, (line, name) in enumerate(zip(lines, figures.NAMES)):
+        path = out / f"{name}.png"
+        assert path.exists() and plots.written_by_brdfx(path)
+        assert line.startswith(f"Figure {k + 2}") and re.search(r"\d\.\d", line)
+    assert "0.554 %" in lines[0]                  # the cubic at n = 25
+    assert "n = 256" in lines[1]
+    # a foreign file in the folder is refused before anything is written
+    foreign = out / "figure2_cubic_n25.png"
+    foreign.write_bytes(b"user's")
+    rc = main(["figures", "-o", str(out), "--backend", backend, "--brdfs", str(BRDFS)])
+    assert rc == 2 and foreign.read_bytes() == b"user's"
+    capsys.readouterr()
