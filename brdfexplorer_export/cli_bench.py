@@ -561,8 +561,8 @@ def reject_select_options(args) -> None:
 
 def auto_specs(args):
     """For `brdfx export --auto`: the selected method alone, smallest table for the range."""
-    from . import export
-    clash = [o for o in ("method", "coefficients", "n", "form", "argument")
+    from . import export, lobes
+    clash = [o for o in ("method", "coefficients", "n", "form")
              if getattr(args, o, None)]
     if clash:
         raise BrdfxError(f"--auto chooses the method and its coefficients itself; drop "
@@ -576,5 +576,12 @@ def auto_specs(args):
     v = winner.variant
     d = sel.export_delivery(v, lo, hi)
     from .cli_export import _stem
-    stem = args.name or _stem(v.method, d, None)
-    return [export.ExportSpec(stem, (v.method,), d)]
+    if args.name:
+        stem = args.name
+    elif v.delivery is None:        # no coefficients: the name and the n range only
+        stem = v.method + ("" if (lo, hi) == (1.0, 256.0) else f"_n{lo:g}-{hi:g}")
+        if args.argument and args.argument != lobes.get(v.method).argument:
+            stem += "_" + args.argument
+    else:
+        stem = _stem(v.method, d, None)
+    return [export.ExportSpec(stem, (v.method,), d, argument=args.argument)]

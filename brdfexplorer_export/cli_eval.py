@@ -80,8 +80,8 @@ def sample_directions(spec, theta_in, phi_in):
         n = int(count)
     except ValueError:
         n = 0
-    if kind != "hemisphere" or n < 1 or n > 10 ** 8:
-        raise BrdfxError(f"--samples must be 'plane' or 'hemisphere:N' with N >= 1, "
+    if kind != "hemisphere" or n < 1 or n > 10 ** 7:
+        raise BrdfxError(f"--samples must be 'plane' or 'hemisphere:N' with 1 <= N <= 10^7, "
                          f"got {spec!r}")
     k = np.arange(n) + 0.5
     z = 1.0 - k / n

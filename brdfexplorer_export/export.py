@@ -71,6 +71,10 @@ def _parameters(spec: ExportSpec, argument: str) -> list[Parameter]:
 _ARGUMENT = ("    // the lobe argument: N.H (Blinn) or, with use_RdotV, R.V (Phong)\n"
              "    float c = use_RdotV ? dot(reflect(-L, N), V) : dot(N, normalize(L + V));\n"
              "    c = max(c, 0.0);\n")
+# s = 1 - c from the vectors themselves, |N - H|^2 / 2 (or |R - V|^2 / 2), for the
+# methods that take it: no cancellation near the peak, where large n needs it most
+_SIGMA = ("    vec3 d = use_RdotV ? reflect(-L, N) - V : N - normalize(L + V);\n"
+          "    float s = min(0.5 * dot(d, d), 1.0);\n")
 _SHADE = ("    if (divide_by_NdotL)\n"
           "        lobe = lobe / dot(N, L);\n"
           "    return diffuse_weight * 0.318309886 * diffuse_color\n"
@@ -78,18 +82,21 @@ _SHADE = ("    if (divide_by_NdotL)\n"
 
 
 def _brdf_function(spec: ExportSpec, n_expr: str) -> str:
-    head = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n" + _ARGUMENT
+    methods = [lobes.get(name) for name in spec.methods]
+    head = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n"
+    if spec.compare or not methods[0].sigma:
+        head += _ARGUMENT
+    if any(m.sigma for m in methods):
+        head += _SIGMA
     if not spec.compare:
-        m = lobes.get(spec.methods[0])
-        return head + f"    float lobe = {m.function_name}(c, {n_expr});\n" + _SHADE + "}\n"
+        return head + f"    float lobe = {methods[0].call(n_expr)};\n" + _SHADE + "}\n"
     body = head + f"    float exact = pow(c, {n_expr});\n    float lobe = exact;\n"
     keyword = "if"
-    for name in spec.methods:
-        m = lobes.get(name)
+    for m in methods:
         if m.baseline:
             continue
-        body += (f"    {keyword} (show_{name})\n"
-                 f"        lobe = {m.function_name}(c, {n_expr});\n")
+        body += (f"    {keyword} (show_{m.name})\n"
+                 f"        lobe = {m.call(n_expr)};\n")
         keyword = "else if"
     body += ("    // error_channels: R = approximation, G = exact, B = |error|\n"
              "    if (error_channels) {\n"

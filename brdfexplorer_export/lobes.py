@@ -80,12 +80,19 @@ class Method:
     n_max: float = math.inf
     exact: bool = False                   # computes cos^n itself (no approximation)
     baseline: bool = False                # is pow(c, n): the "exact" of comparisons
+    sigma: bool = False                   # also has lobe_<name>_s(s, n), s = 1 - c
     paper: bool = False                   # proposed by the paper
     cost_class: str = ""                  # what the GLSL does, in words
 
     @property
     def function_name(self) -> str:
         return f"lobe_{self.name}"
+
+    def call(self, n_expr: str) -> str:
+        """The GLSL call in a BRDF body, where c and s = 1 - c are both defined."""
+        if self.sigma:
+            return f"{self.function_name}_s(s, {n_expr})"
+        return f"{self.function_name}(c, {n_expr})"
 
 
 # ---------------------------------------------------------------- coefficient sets
@@ -238,37 +245,60 @@ def _octave_block(d: Delivery) -> tuple[str, str]:
                  f"    sq = {int(sq)};\n")
         return fname, f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
     from .octave_table import OCTAVE_COEFFICIENTS
-    fname = "brdfx_octave_closed"
-    body = ("    // each coefficient of P is a polynomial in the region variable x, fitted\n"
-            "    // by tools/fit_octave_lobe.py: any fractional n gets its own coefficients\n"
-            "    float m = max(n, 1.0);\n    float x;\n"
-            "    p4 = 0.0;\n    p5 = 0.0;\n    ucap = m;\n")
     regions = lobemath.OCTAVE_REGIONS
-    for k, ((lo, hi, sq, _, _), rows) in enumerate(zip(regions, OCTAVE_COEFFICIENTS)):
-        if math.isinf(hi):
-            body += f"    else {{\n        x = {glsl_float(lo)} / m;\n"
+    # every region's coefficients padded to 5 polynomials of one degree in x
+    degree = max(r[4] for r in regions)
+    padded = [[list(row) + [0.0] * (degree + 1 - len(row)) for row in rows]
+              + [[0.0] * (degree + 1)] * (5 - len(rows)) for rows in OCTAVE_COEFFICIENTS]
+    fname = "brdfx_octave_closed"
+    pick = ("float brdfx_octave_pick(bvec4 r, float a, float b, float c, float d, float e)\n"
+            "{\n    // the value of the first region whose flag is set, else the last one\n"
+            "    return r.x ? a : (r.y ? b : (r.z ? c : (r.w ? d : e)));\n}\n")
+    flags = ", ".join(f"m < {glsl_float(r[1])}" for r in regions[:-1])
+    starts = [glsl_float(r[0]) for r in regions[:-1]]
+    scales = [glsl_float(1 / (r[1] - r[0])) for r in regions[:-1]]
+    body = ("    // Each coefficient of P is a polynomial in the region variable x, fitted by\n"
+            "    // tools/fit_octave_lobe.py, so any fractional n gets its own. Regions are\n"
+            "    // picked by selects, not branches: with n varying per pixel a SIMD machine\n"
+            "    // would run every branch anyway.\n"
+            "    float m = max(n, 1.0);\n"
+            f"    bvec4 r = bvec4({flags});\n"
+            f"    float x = r.w ? (m - brdfx_octave_pick(r, {', '.join(starts)}, 0.0))\n"
+            f"                  * brdfx_octave_pick(r, {', '.join(scales)}, 0.0)\n"
+            f"              : {glsl_float(regions[-1][0])} / m;\n")
+    for i, name in enumerate(names):
+        used = [k for k in range(5) if any(padded[k][i])]
+        if used == [0, 1]:  # only the lowest octave's quintic has p4, p5: a shorter select
+            terms = [f"(r.x ? {glsl_float(padded[0][i][j])} : "
+                     f"(r.y ? {glsl_float(padded[1][i][j])} : 0.0))" for j in range(degree + 1)]
         else:
-            body += (f"    {'if' if k == 0 else 'else if'} (m < {glsl_float(hi)}) {{\n"
-                     f"        x = (m - {glsl_float(lo)}) * {glsl_float(1 / (hi - lo))};\n")
-        body += "".join(f"        {v} = {_poly(row, 'x')};\n" for v, row in zip(names, rows))
-        if math.isinf(hi):
-            body += ("        // P's first zero or turning point comes later (validated by\n"
-                     "        // the fitting tool): the lobe stays non-increasing\n"
-                     "        ucap = min(0.84 * m, 22.5);\n")
-        body += f"        sq = {sq};\n    }}\n"
-    return fname, f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
+            terms = [f"brdfx_octave_pick(r, {', '.join(glsl_float(padded[k][i][j]) for k in range(5))})"
+                     for j in range(degree + 1)]
+        expr = terms[-1]
+        for t in reversed(terms[:-1]):
+            expr = f"{t}\n         + x * ({expr})"
+        body += f"    {name} = {expr};\n"
+    body += ("    // past P's first zero or turning point (validated by the fitting tool) u\n"
+             "    // stops growing, so the lobe stays non-increasing\n"
+             "    ucap = r.w ? m : min(0.84 * m, 22.5);\n"
+             "    sq = r.y ? 0 : (r.z ? 1 : (r.w ? 2 : 3));\n")
+    return fname, pick + f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
 
 
 def _glsl_octave(m: Method, d: Delivery) -> Glsl:
     fname, block = _octave_block(d)
-    func = (f"float {m.function_name}(float c, float n)\n{{\n"
+    # the lobe is a function of s = 1 - c, which a BRDF can compute without
+    # cancellation (|N - H|^2 / 2): at n = 1e4 float32 1 - dot(N, H) alone errs by 6e-4
+    func = (f"float {m.function_name}_s(float s, float n)\n{{\n"
             "    float p1, p2, p3, p4, p5, ucap;\n    int sq;\n"
             f"    {fname}(n, p1, p2, p3, p4, p5, ucap, sq);\n"
-            "    float u = min(max(n, 1.0) * (1.0 - c), ucap);\n"
+            "    float u = min(max(n, 1.0) * s, ucap);\n"
             "    float p = max(1.0 + u * (p1 + u * (p2 + u * (p3 + u * (p4 + u * p5)))), 0.0);\n"
             "    // the power 2^sq by squaring, selected without branching\n"
             "    float pp = p * p;\n    float pppp = pp * pp;\n"
-            "    return sq == 0 ? p : (sq == 1 ? pp : (sq == 2 ? pppp : pppp * pppp));\n}\n")
+            "    return sq == 0 ? p : (sq == 1 ? pp : (sq == 2 ? pppp : pppp * pppp));\n}\n"
+            f"float {m.function_name}(float c, float n)\n{{\n"
+            f"    return {m.function_name}_s(1.0 - c, n);\n}}\n")
     return Glsl(((fname, block),), func)
 
 
@@ -305,7 +335,7 @@ METHODS: tuple[Method, ...] = (
            _simple(f"exp2(n * {_LOG2E} * (c - 1.0))"), cost_class="one exp2"),
     Method("octave_power", "octave power: max(P(n (1 - c)), 0)^(2^j), P fitted per octave",
            lobemath.octave_power, _glsl_octave, has_coefficients=True,
-           modes=("literal", "closed-form"), n_min=1.0,
+           modes=("literal", "closed-form"), n_min=1.0, sigma=True,
            cost_class="5 fma + up to 3 squarings, no division"),
 )
 

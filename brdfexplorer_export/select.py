@@ -46,6 +46,7 @@ class Candidate:
                 "delivery": v.describe() if v else None,
                 "cost_ns": _num(self.cost_ns), "cost_vs_pow": _num(self.cost_vs_pow),
                 "max_error": _num(self.max_error), "worst_n": self.worst_n,
+                "cost_spread_ns": _num(self.extra.get("spread_ns")),
                 "kept": self.kept, "reason": self.reason}
 
 
@@ -103,7 +104,25 @@ def candidate_variants(lo: float, hi: float) -> list[Candidate]:
             for d in deliveries:
                 v = Variant(m.name, d)
                 out.append(Candidate(v, v.id))
-    return out
+    return _drop_duplicates(out)
+
+
+def _drop_duplicates(cands: list[Candidate]) -> list[Candidate]:
+    """A candidate whose GLSL is that of an earlier one (e.g. Phong's pow is Blinn's;
+    they differ in the lobe argument, which export --argument sets) is not measured."""
+    seen: dict[str, str] = {}
+    for c in cands:
+        if c.variant is None:
+            continue
+        try:
+            key = c.variant.glsl().replace(c.variant.function_name, "LOBE")
+        except (ValueError, KeyError):
+            continue
+        if key in seen:
+            c.variant, c.reason = None, f"dropped: same GLSL as {seen[key]}"
+        else:
+            seen[key] = c.label
+    return cands
 
 
 def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
@@ -136,7 +155,11 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
         if c is best:
             c.reason += "; cheapest: selected"
         else:
-            c.reason += f"; costs {c.cost_ns - best.cost_ns:+.3g} ns more than {best.label}"
+            more = c.cost_ns - best.cost_ns
+            c.reason += f"; costs {more:+.3g} ns more than {best.label}"
+            noise = max(c.extra.get("spread_ns", 0.0), best.extra.get("spread_ns", 0.0))
+            if more <= noise:
+                c.reason += " (within the measurement spread: a tie)"
     return best
 
 
@@ -164,6 +187,7 @@ def measure(candidates: list[Candidate], ctx, *, lo: float, hi: float, metric: s
     for c in live:
         t = timings[c.variant.id]
         c.cost_ns, c.cost_vs_pow = t.cost_ns, t.cost_vs_pow
+        c.extra["spread_ns"] = t.spread_ns
 
 
 def export_delivery(v: Variant, lo: float, hi: float) -> lobes.Delivery:

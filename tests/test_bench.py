@@ -213,7 +213,9 @@ def test_candidates_cover_registry_and_respect_domains():
     dropped = [c for c in cands if c.variant is None]
     assert dropped and all("n >= 1" in c.reason for c in dropped if "coefficients" in c.reason)
     live = {c.variant.method for c in cands if c.variant is not None}
-    assert live == {m.name for m in lobes.METHODS if not m.has_coefficients}
+    plain = {m.name for m in lobes.METHODS if not m.has_coefficients}
+    same = {c.label for c in cands if c.reason.startswith("dropped: same GLSL")}
+    assert live == plain - same and "phong" in same     # Phong's pow is Blinn's
     one = sel.candidate_variants(100.0, 100.0)
     assert any(c.variant and c.variant.mode == "literal" for c in one)
     tab = [c.variant.delivery for c in sel.candidate_variants(3.5, 40.2)

@@ -6,8 +6,10 @@ default 45/45 degrees, file defaults for parameters), timed as
   evaluator: load (parse + type-check + compile to closures) + evaluate, float32
   llvmpipe:  compile + link + upload + transform-feedback run + read back
 both in this process, best of --repeat runs each. Prints the ratio evaluator/llvmpipe
-per file and the median. Usage:
-  python tools/bench_evaluator.py [FILES...] [--samples N] [--repeat R]
+per file and the median, and (as a sanity check of what was timed) the largest
+relative difference of the two results and the count of lanes finite in only one.
+With --random-l, L varies per sample too. Usage:
+  python tools/bench_evaluator.py [FILES...] [--samples N] [--repeat R] [--random-l]
 (default FILES: brdfs/*.brdf)
 """
 from __future__ import annotations
@@ -49,19 +51,24 @@ def main(argv=None):
     ap.add_argument("files", nargs="*")
     ap.add_argument("--samples", type=int, default=10 ** 6)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--random-l", action="store_true",
+                    help="a random L per sample too (default: L fixed, as in the 3D view)")
     args = ap.parse_args(argv)
     files = args.files or sorted(glob.glob(os.path.join(os.path.dirname(__file__), "..",
                                                         "brdfs", "*.brdf")))
     from brdfexplorer_export import gl
     ctx = gl.context()
-    print(f"renderer: {gl.renderer()}; {args.samples} samples; best of {args.repeat}")
+    print(f"renderer: {gl.renderer()}; {args.samples} samples; best of {args.repeat}; "
+          f"L {'random per sample' if args.random_l else 'fixed at 45/45 deg'}")
     V = hemisphere(args.samples)
     t, p = np.radians(45.0), np.radians(45.0)
     L = np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], np.float32)
+    if args.random_l:
+        L = hemisphere(args.samples)[np.random.default_rng(0).permutation(args.samples)]
     Lfull = np.broadcast_to(L, V.shape)
     ratios = []
     print(f"{'file':40s} {'evaluator s':>12s} {'(eval only)':>12s} {'llvmpipe s':>11s} "
-          f"{'ratio':>6s}")
+          f"{'ratio':>6s}  {'max rdiff':>9s} {'#nonfinite-mismatch':>5s}")
     for path in files:
         bf = load_file(path)
 
@@ -77,13 +84,18 @@ def main(argv=None):
         run_gl()   # warm both (imports, JIT of the driver itself)
         t_np = best(run_numpy, args.repeat)
         brdf = from_file(bf)
-        brdf.evaluate(L, V[:10])
+        brdf.evaluate(L, V)   # compile outside the timing
         t_eval = best(lambda: brdf.evaluate(L, V), args.repeat)
         t_gl = best(run_gl, args.repeat)
         ratio = t_np / t_gl
         ratios.append(ratio)
+        # a sanity check that the timed runs computed the same thing
+        a, c = run_numpy(), run_gl()
+        fin = np.isfinite(a) & np.isfinite(c)
+        diff = np.max(np.abs(a - c)[fin] / np.maximum(np.abs(c[fin]), 1e-3), initial=0.0)
         print(f"{os.path.basename(path):40s} {t_np:12.4f} {t_eval:12.4f} {t_gl:11.4f} "
-              f"{ratio:6.2f}", flush=True)
+              f"{ratio:6.2f}  {diff:9.2e} {int((np.isfinite(a) != np.isfinite(c)).sum()):5d}",
+              flush=True)
     print(f"median ratio evaluator/llvmpipe: {statistics.median(ratios):.2f} "
           f"over {len(ratios)} files")
     del ctx

@@ -112,30 +112,34 @@ def _refract(i, n, eta):
     return np.where(k < 0, _c(d, 0), r)
 
 
-def _lanes_first(m):
-    """(cols, rows, L) column-major -> (L, rows, cols) row-major for linalg."""
-    return np.moveaxis(m, -1, 0).swapaxes(1, 2)
-
-
-def _lanes_last(a):
-    return np.moveaxis(a.swapaxes(1, 2), 0, -1)
+def _minor(m, col, row):
+    return np.delete(np.delete(m, col, axis=0), row, axis=1)
 
 
 def _determinant(m):
-    return np.ascontiguousarray(np.linalg.det(_lanes_first(m)).astype(m.dtype))
+    """Laplace expansion down the first row, vectorised over lanes (m: (n, n, L))."""
+    n = m.shape[0]
+    if n == 1:
+        return m[0, 0]
+    if n == 2:
+        return m[0, 0] * m[1, 1] - m[1, 0] * m[0, 1]
+    acc = None
+    for c in range(n):
+        term = m[c, 0] * _determinant(_minor(m, c, 0))
+        acc = term if acc is None else (acc - term if c % 2 else acc + term)
+    return acc
 
 
 def _inverse(m):
-    a = _lanes_first(m)
-    n = a.shape[-1]
-    det = np.linalg.det(a)
-    adj = np.empty_like(a)
-    for r in range(n):
-        for c in range(n):
-            minor = np.delete(np.delete(a, r, axis=1), c, axis=2)
-            adj[:, c, r] = (-1) ** (r + c) * (np.linalg.det(minor) if n > 1 else 1)
-    inv = adj / det[:, None, None]
-    return np.ascontiguousarray(_lanes_last(inv).astype(m.dtype))
+    """Adjugate over determinant: a singular matrix gives inf/NaN, no exception."""
+    n = m.shape[0]
+    det = _determinant(m)
+    out = np.empty(np.broadcast_shapes(m.shape, (n, n, det.shape[-1])), dtype=m.dtype)
+    for j in range(n):        # out[j][i] = (-1)^(i+j) det(A without row j, column i)
+        for i in range(n):
+            cof = _determinant(_minor(m, i, j)) if n > 1 else np.ones_like(det)
+            out[j, i] = (cof if (i + j) % 2 == 0 else -cof) / det
+    return out
 
 
 def _any(v):

@@ -140,8 +140,10 @@ class BRDF:
         flat = [a.reshape(3, 1) if a.size == 3 else
                 np.broadcast_to(a, shape).reshape(count, 3) for a in inputs]
         nglobals = len(self.program.globals)
-        uniform_slots = [(s.slot, uni.get(s.name)) for s in self.program.globals
-                         if s.qualifier == "uniform"]
+        # parameters are the first globals; a `uniform` the snippet declares itself
+        # (not a parameter) is 0 or its initialiser, as GL leaves it
+        uniform_slots = [(s.slot, uni[s.name]) for s in self.program.globals
+                         if s.qualifier == "uniform" and s.name in uni and s.pos is None]
         out = np.empty((count, 3), dtype=dtype)
         with np.errstate(all="ignore"):
             for start in range(0, count, chunk):
@@ -151,11 +153,8 @@ class BRDF:
                 fr = _compile.Frame(n, g)
                 for slot, v in uniform_slots:
                     g[slot] = v
-                for slot, f, zero in inits:
-                    if g[slot] is None:
-                        g[slot] = f(fr) if f is not None else zero
-                    elif f is not None and self.program.globals[slot].qualifier != "uniform":
-                        g[slot] = f(fr)
+                for slot, f, zero in inits:   # the snippet's own globals, in order
+                    g[slot] = f(fr) if f is not None else zero
                 args = [a if a.shape == (3, 1) else np.ascontiguousarray(a[start:stop].T)
                         for a in flat]
                 try:

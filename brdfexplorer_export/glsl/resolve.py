@@ -46,10 +46,6 @@ class Program:
         self.entry = None                     # the BRDF FunctionDef
 
 
-def _is_int_scalar(t):
-    return t == INT
-
-
 class Resolver:
     def __init__(self, uniforms):
         """uniforms: (name, Type, pos-or-None) of the file's parameters, in order."""
