@@ -116,8 +116,7 @@ def build(spec: ExportSpec) -> BrdfFile:
             raise BrdfxError(f"method {m.name} has no {spec.delivery.form!r} form")
         if m.has_coefficients and spec.delivery.mode not in m.modes and not spec.compare:
             raise BrdfxError(f"method {m.name} has no {spec.delivery.mode} coefficients "
-                             f"(it has: {', '.join(m.modes)}); its coefficients are fitted, "
-                             "not in closed form")
+                             f"(it has: {', '.join(m.modes)})")
     argument = spec.argument or methods[0].argument
     d = spec.delivery
     literal = d.mode == "literal" and any(m.has_coefficients for m in methods)

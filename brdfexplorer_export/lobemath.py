@@ -137,43 +137,41 @@ def spherical_gaussian(c, n):
 
 # ---- beyond the paper (issue 6): the octave-power lobe ----
 #
-# cos^n ~ max(P(u), 0)^(2^sq) with u = n (1 - c), sq = min(floor(log2 n), 3): P is
-# fitted to cos^(n/2^sq), which for n >= 8 is close to exp(-u/8) and so smooth that a
-# cubic meets it to ~1e-6 (raising to the 8th power costs three multiplies); below
-# n = 2 it is a quintic. Each coefficient of P is a polynomial in the region variable
-# x (tools/fit_octave_lobe.py fits them), so fractional n needs no table.
+# cos^n = ((1 - s)^a)^(2^sq), s = 1 - c: with a = n / 2^sq in [1, 2) (sq = 1, 2 below
+# n = 8; sq = 3 and a = n/8 above), (1 - s)^a by its binomial series to s^5 is so
+# close that the power 2^sq (sq squarings) leaves errors below 1e-5 for n >= 4. Below
+# n = 2 the lobe covers the whole hemisphere and c^n is nearly singular at c = 0
+# (c^1.5), where any series in s fails; there the base is sqrt(c) instead:
+# c^n = ((sqrt c)^n)^2, the same series in s' = 1 - sqrt(c).
+# No table and no fitted constant: every coefficient comes from n in closed form.
 
-OCTAVE_REGIONS = (  # (n_lo, n_hi, squarings, degree of P in u, degree in x)
-    (1.0, 1.5, 0, 5, 4),
-    (1.5, 2.0, 0, 5, 4),
-    (2.0, 4.0, 1, 3, 4),
-    (4.0, 8.0, 2, 3, 4),
-    (8.0, math.inf, 3, 3, 3),   # x = 8 / n: x = 0 is n = infinity
-)
-
-
-def octave_clamp(n):
-    """Where u stops growing. Below n = 8, P has no zero or turning point before c = 0
-    (u = n) and nothing is clamped; above, P's first one comes after this (the fitting
-    tool validates that the lobe never rises), so the lobe stays non-increasing."""
-    n = np.maximum(np.asarray(n, dtype=np.float64), 1.0)
-    return np.where(n < 8.0, n, np.minimum(0.84 * n, 22.5))
+BINOMIAL_TERMS = 5
+# The series turns up again only past a s = 2.005 (the tests scan it), where its 8th
+# power is below 7e-9: s stops at BINOMIAL_STOP / a, so the lobe never rises.
+BINOMIAL_STOP = 2.0
 
 
-def octave_coefficients(n):
-    """(squarings, p1..p5) of the octave-power lobe for scalar n >= 1 (clamped)."""
-    from .octave_table import OCTAVE_COEFFICIENTS
+def octave_split(n: float) -> tuple[bool, float, int]:
+    """(base is sqrt(c), a, sq) with cos^n = ((base)^a)^(2^sq), for scalar n (>= 1)."""
     n = max(float(n), 1.0)
-    for (lo, hi, sq, _, _), rows in zip(OCTAVE_REGIONS, OCTAVE_COEFFICIENTS):
-        if n < hi:
-            x = lo / n if math.isinf(hi) else (n - lo) / (hi - lo)
-            p = [sum(a * x ** k for k, a in enumerate(row)) for row in rows]
-            return sq, np.array(p + [0.0] * (5 - len(p)))
-    raise AssertionError("unreachable: the last region is unbounded")
+    if n < 2.0:
+        return True, n, 1
+    sq = 1 if n < 4.0 else 2 if n < 8.0 else 3
+    return False, n / 2 ** sq, sq
+
+
+def binomial_power(s, a):
+    """(1 - s)^a by its binomial series to s^5, nested as the shader evaluates it."""
+    b = np.ones_like(np.asarray(s, dtype=np.float64))
+    for k in range(BINOMIAL_TERMS, 0, -1):
+        b = 1.0 - (a - (k - 1)) / k * s * b
+    return b
 
 
 def octave_power(c, n):
-    sq, p = octave_coefficients(n)
-    u = np.minimum(max(float(n), 1.0) * (1.0 - _clamp(c)), octave_clamp(n))
-    P = 1.0 + u * (p[0] + u * (p[1] + u * (p[2] + u * (p[3] + u * p[4]))))
+    root, a, sq = octave_split(n)
+    s = 1.0 - _clamp(c)
+    if root:
+        s = 1.0 - np.sqrt(1.0 - s)  # as the shader does: below n = 2 no precision is lost
+    P = binomial_power(np.minimum(s, BINOMIAL_STOP / a), a)
     return np.maximum(P, 0.0) ** (2 ** sq)

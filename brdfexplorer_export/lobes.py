@@ -224,82 +224,53 @@ def _glsl_combined(m: Method, d: Delivery) -> Glsl:
                               + _TAIL_T)
 
 
-def _poly(coeffs, var: str) -> str:
-    """Horner form of sum(coeffs[k] var^k) with float32-exact literals."""
-    text = glsl_float(coeffs[-1])
-    for a in reversed(coeffs[:-1]):
-        text = f"{glsl_float(a)} + {var} * ({text})"
-    return text
-
-
-def _octave_block(d: Delivery) -> tuple[str, str]:
-    """The octave-power coefficients: computed from n in the shader, or baked for one n."""
-    names = ("p1", "p2", "p3", "p4", "p5")
-    outs = ", ".join(f"out float {v}" for v in names) + ", out float ucap, out int sq"
-    if d.mode == "literal":
-        fname = f"brdfx_octave_n{glsl_float(d.n).replace('.', 'p')}"
-        sq, p = lobemath.octave_coefficients(float(d.n))
-        body = f"    // baked for n = {glsl_float(d.n)}; the argument n is not used\n"
-        body += "".join(f"    {v} = {glsl_float(x)};\n" for v, x in zip(names, p))
-        body += (f"    ucap = {glsl_float(lobemath.octave_clamp(float(d.n)))};\n"
-                 f"    sq = {int(sq)};\n")
-        return fname, f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
-    from .octave_table import OCTAVE_COEFFICIENTS
-    regions = lobemath.OCTAVE_REGIONS
-    # every region's coefficients padded to 5 polynomials of one degree in x
-    degree = max(r[4] for r in regions)
-    padded = [[list(row) + [0.0] * (degree + 1 - len(row)) for row in rows]
-              + [[0.0] * (degree + 1)] * (5 - len(rows)) for rows in OCTAVE_COEFFICIENTS]
-    fname = "brdfx_octave_closed"
-    pick = ("float brdfx_octave_pick(bvec4 r, float a, float b, float c, float d, float e)\n"
-            "{\n    // the value of the first region whose flag is set, else the last one\n"
-            "    return r.x ? a : (r.y ? b : (r.z ? c : (r.w ? d : e)));\n}\n")
-    flags = ", ".join(f"m < {glsl_float(r[1])}" for r in regions[:-1])
-    starts = [glsl_float(r[0]) for r in regions[:-1]]
-    scales = [glsl_float(1 / (r[1] - r[0])) for r in regions[:-1]]
-    body = ("    // Each coefficient of P is a polynomial in the region variable x, fitted by\n"
-            "    // tools/fit_octave_lobe.py, so any fractional n gets its own. Regions are\n"
-            "    // picked by selects, not branches: with n varying per pixel a SIMD machine\n"
-            "    // would run every branch anyway.\n"
-            "    float m = max(n, 1.0);\n"
-            f"    bvec4 r = bvec4({flags});\n"
-            f"    float x = r.w ? (m - brdfx_octave_pick(r, {', '.join(starts)}, 0.0))\n"
-            f"                  * brdfx_octave_pick(r, {', '.join(scales)}, 0.0)\n"
-            f"              : {glsl_float(regions[-1][0])} / m;\n")
-    for i, name in enumerate(names):
-        used = [k for k in range(5) if any(padded[k][i])]
-        if used == [0, 1]:  # only the lowest octave's quintic has p4, p5: a shorter select
-            terms = [f"(r.x ? {glsl_float(padded[0][i][j])} : "
-                     f"(r.y ? {glsl_float(padded[1][i][j])} : 0.0))" for j in range(degree + 1)]
+def _binomial_glsl(a, t: str, indent: str = "    ") -> str:
+    """GLSL for b = (1 - t)^a by its binomial series to t^5, nested like
+    lobemath.binomial_power: b = 1 - a t (1 - (a-1)/2 t (1 - ...)). With a number
+    for a (literal mode) the factors (a - k + 1)/k are baked."""
+    lines = []
+    for k in range(lobemath.BINOMIAL_TERMS, 0, -1):
+        if isinstance(a, str):
+            factor = f"({a} - {glsl_float(k - 1)}) * {glsl_float(1 / k)}" if k > 1 else a
         else:
-            terms = [f"brdfx_octave_pick(r, {', '.join(glsl_float(padded[k][i][j]) for k in range(5))})"
-                     for j in range(degree + 1)]
-        expr = terms[-1]
-        for t in reversed(terms[:-1]):
-            expr = f"{t}\n         + x * ({expr})"
-        body += f"    {name} = {expr};\n"
-    body += ("    // past P's first zero or turning point (validated by the fitting tool) u\n"
-             "    // stops growing, so the lobe stays non-increasing\n"
-             "    ucap = r.w ? m : min(0.84 * m, 22.5);\n"
-             "    sq = r.y ? 0 : (r.z ? 1 : (r.w ? 2 : 3));\n")
-    return fname, pick + f"void {fname}(float n, {outs})\n{{\n{body}}}\n"
+            factor = glsl_float((a - (k - 1)) / k)
+        inner = " * b" if k < lobemath.BINOMIAL_TERMS else ""
+        decl = "float " if k == lobemath.BINOMIAL_TERMS else ""
+        lines.append(f"{indent}{decl}b = 1.0 - {factor} * {t}{inner};\n")
+    return "".join(lines)
 
 
 def _glsl_octave(m: Method, d: Delivery) -> Glsl:
-    fname, block = _octave_block(d)
-    # the lobe is a function of s = 1 - c, which a BRDF can compute without
-    # cancellation (|N - H|^2 / 2): at n = 1e4 float32 1 - dot(N, H) alone errs by 6e-4
-    func = (f"float {m.function_name}_s(float s, float n)\n{{\n"
-            "    float p1, p2, p3, p4, p5, ucap;\n    int sq;\n"
-            f"    {fname}(n, p1, p2, p3, p4, p5, ucap, sq);\n"
-            "    float u = min(max(n, 1.0) * s, ucap);\n"
-            "    float p = max(1.0 + u * (p1 + u * (p2 + u * (p3 + u * (p4 + u * p5)))), 0.0);\n"
-            "    // the power 2^sq by squaring, selected without branching\n"
-            "    float pp = p * p;\n    float pppp = pp * pp;\n"
-            "    return sq == 0 ? p : (sq == 1 ? pp : (sq == 2 ? pppp : pppp * pppp));\n}\n"
-            f"float {m.function_name}(float c, float n)\n{{\n"
+    """The octave-power lobe as a function of s = 1 - c (and of c, for the registry)."""
+    head = f"float {m.function_name}_s(float s, float n)\n{{\n"
+    tail = (f"float {m.function_name}(float c, float n)\n{{\n"
             f"    return {m.function_name}_s(1.0 - c, n);\n}}\n")
-    return Glsl(((fname, block),), func)
+    if d.mode == "literal":
+        root, a, sq = lobemath.octave_split(d.n)
+        body = (f"    // baked for n = {glsl_float(d.n)} (the argument n is not used): "
+                f"cos^n = (base^{glsl_float(a)})^{2 ** sq}\n")
+        if root:
+            body += "    s = 1.0 - sqrt(1.0 - s);  // base sqrt(c)\n"
+        body += (f"    float t = min(s, {glsl_float(lobemath.BINOMIAL_STOP / a)});\n"
+                 + _binomial_glsl(a, "t") + "    float p = max(b, 0.0);\n"
+                 + "".join("    p *= p;\n" for _ in range(sq)) + "    return p;\n")
+        return Glsl((), head + body + "}\n" + tail)
+    stop = glsl_float(lobemath.BINOMIAL_STOP)
+    body = ("    float m = max(n, 1.0);\n"
+            "    // cos^n = ((1 - s)^a)^(2^sq), a = n / 2^sq in [1, 2) below n = 8, n / 8 above;\n"
+            "    // below n = 2 the base is sqrt(c), a = n (no cancellation matters there)\n"
+            "    bool low = m < 2.0;\n"
+            "    int sq = m < 4.0 ? 1 : (m < 8.0 ? 2 : 3);\n"
+            "    float a = low ? m : m * (sq == 1 ? 0.5 : (sq == 2 ? 0.25 : 0.125));\n"
+            "    float r = low ? 1.0 - sqrt(1.0 - s) : s;\n"
+            "    // (1 - r)^a by its binomial series to r^5; it turns up again only past\n"
+            f"    // a r = 2.005, where its 8th power is below 7e-9: r stops at {stop} / a\n"
+            f"    float t = min(r, {stop} / a);\n"
+            + _binomial_glsl("a", "t")
+            + "    float p = max(b, 0.0);\n"
+              "    float pp = p * p;\n    float pppp = pp * pp;\n"
+              "    return sq == 1 ? pp : (sq == 2 ? pppp : pppp * pppp);\n")
+    return Glsl((), head + body + "}\n" + tail)
 
 
 def _simple(expr: str) -> Callable[[Method, Delivery], Glsl]:
@@ -333,10 +304,10 @@ METHODS: tuple[Method, ...] = (
     Method("spherical_gaussian", "spherical Gaussian: exp(n (c - 1)) as exp2",
            lobemath.spherical_gaussian,
            _simple(f"exp2(n * {_LOG2E} * (c - 1.0))"), cost_class="one exp2"),
-    Method("octave_power", "octave power: max(P(n (1 - c)), 0)^(2^j), P fitted per octave",
+    Method("octave_power", "octave power: ((1 - s)^a)^(2^sq), (1 - s)^a by its binomial series",
            lobemath.octave_power, _glsl_octave, has_coefficients=True,
            modes=("literal", "closed-form"), n_min=1.0, sigma=True,
-           cost_class="5 fma + up to 3 squarings, no division"),
+           cost_class="5 fma + up to 3 squarings; no table, no transcendental"),
 )
 
 BY_NAME = {m.name: m for m in METHODS}

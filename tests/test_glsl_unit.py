@@ -279,3 +279,12 @@ def test_parameters_in_file_order():
                          "float a 0 1 0.5\nbool b 1\ncolor c 1 0 0"))
     assert [(p.name, p.kind) for p in brdf.parameters] == [("a", "float"), ("b", "bool"),
                                                              ("c", "color")]
+
+
+def test_builtins_with_out_parameters_and_bit_casts():
+    r = run("float i; float f = modf(-2.75, i); int e; float m = frexp(12.0, e);"
+            "return vec3(f * 10.0 + i, m + float(e) * 10.0 + ldexp(0.75, 3), "
+            "intBitsToFloat(floatBitsToInt(1.0)) + float(floatBitsToInt(1.0) >> 23));")
+    np.testing.assert_array_equal(r, [-7.5 - 2.0, 0.75 + 40 + 6, 1 + 127])
+    with pytest.raises(BrdfxError, match="no matching overload"):
+        run("float e; float m = frexp(12.0, e); return vec3(m);")

@@ -39,10 +39,22 @@ def test_back_facing_and_grazing_arguments():
         assert lobemath.octave_power(-0.5, n) == lobemath.octave_power(0.0, n)
 
 
-def test_region_joints_are_continuous_in_n():
-    """Sliders sweep n across 1.5, 2, 4, 8: the lobe must not jump visibly there."""
+def test_series_stop_comes_before_the_series_turns_up():
+    """lobemath.BINOMIAL_STOP: the binomial series of (1 - s)^a decreases on
+    0 <= s <= min(1, STOP / a) for every a the method uses, and is invisible there."""
+    for a in np.concatenate([np.linspace(1, 2, 101), np.geomspace(2, 2e5, 300)]):
+        end = min(1.0, lobemath.BINOMIAL_STOP / a)
+        s = np.linspace(0, end, 20001)
+        b = lobemath.binomial_power(s, a)
+        assert np.all(np.diff(b) <= 1e-15), a
+        if end < 1.0:
+            assert max(b[-1], 0.0) ** 8 < 7e-9, a
+
+
+def test_octave_joints_are_continuous_in_n():
+    """Sliders sweep n across 2, 4, 8: the lobe must not jump visibly there."""
     c = c_grid(10.0)
-    for joint in (1.5, 2.0, 4.0, 8.0):
+    for joint in (2.0, 4.0, 8.0):
         below = lobemath.octave_power(c, np.nextafter(joint, 0))
         above = lobemath.octave_power(c, joint)
         assert np.max(np.abs(below - above)) < 2 * ABS / 3, joint
@@ -64,6 +76,14 @@ def test_float32_as_compiled_meets_the_targets(gl_context, mode):
         # non-increasing with the angle, up to one float32 rounding of the result
         assert np.all(np.diff(got[order]) >= -2 * np.spacing(np.float32(1.0))), n
     assert worst_rel <= REL and worst_abs <= ABS, (worst_rel, worst_abs)
+
+
+def test_literal_bakes_the_same_function(gl_context):
+    for n in (1.3, 3.0, 6.5, 100.0, 5000.0):
+        c32 = c_grid(n, 2001).astype(np.float32)
+        lit = gl.lobe_values("octave_power", lobes.Delivery(mode="literal", n=n), c32, n)
+        ref = lobemath.octave_power(c32.astype(np.float64), n)
+        assert np.max(np.abs(lit - ref)) < 2e-6, n
 
 
 def test_no_table_mode_and_a_clear_refusal():

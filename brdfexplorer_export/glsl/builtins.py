@@ -12,6 +12,7 @@ checked against Mesa llvmpipe where it is not a compile-time-folding artefact):
   sign(NaN) = 0; step(NaN, x) = 0 (computed as x >= edge); normalize(0) -> NaN
   mod(x, 0) = NaN (x - y * floor(x / y)); smoothstep(e, e, x) = 0 (0/0 clamped)
   inverse of a singular matrix -> inf/NaN entries
+modf and frexp have `out` parameters: their impl returns (result, out value).
 """
 from __future__ import annotations
 
@@ -27,8 +28,13 @@ class Builtin:
     name: str
     params: tuple
     ret: Type
-    impl: object                 # f(*arrays) -> array
+    impl: object                 # f(*in arrays) -> array, or (array, *out arrays)
     cost: dict = field(default_factory=dict)   # op class -> count per call
+    outs: tuple = ()             # indices of `out` parameters (modf, frexp)
+
+    @property
+    def qualifiers(self):
+        return ["out" if i in self.outs else "in" for i in range(len(self.params))]
 
     @property
     def key(self):
@@ -153,8 +159,33 @@ def _all(v):
 BUILTINS: dict[str, list[Builtin]] = {}
 
 
-def _add(name, params, ret, impl, cost):
-    BUILTINS.setdefault(name, []).append(Builtin(name, tuple(params), ret, impl, cost))
+def _add(name, params, ret, impl, cost, outs=()):
+    BUILTINS.setdefault(name, []).append(Builtin(name, tuple(params), ret, impl, cost,
+                                                 tuple(outs)))
+
+
+def _modf(x):
+    i = np.trunc(x)
+    return x - i, i
+
+
+def _frexp(x):
+    m, e = np.frexp(x)
+    return m, e.astype(np.int32)
+
+
+def _ldexp(x, e):
+    return np.ldexp(x, e).astype(x.dtype, copy=False)
+
+
+def _float_bits_to_int(x):
+    # the bits of the float32 value (float64 mode rounds to float32 first, as the
+    # function is defined on 32-bit floats)
+    return np.ascontiguousarray(x, dtype=np.float32).view(np.int32)
+
+
+def _int_bits_to_float(i):
+    return np.ascontiguousarray(i, dtype=np.int32).view(np.float32)
 
 
 def _comps(t: Type) -> int:
@@ -226,6 +257,12 @@ def _define():
             _add("step", [f, g], g, _step, per(g, {C: 1}))
             _add("smoothstep", [f, f, g], g, _smoothstep, per(g, {A: 4, D: 1, C: 2}))
     _add("cross", [Type("float", (3,))] * 2, Type("float", (3,)), _cross, {A: 6})
+    for g, ig in zip(G, IG):
+        _add("modf", [g, g], g, _modf, per(g, {R: 1, A: 1}), outs=(1,))
+        _add("frexp", [g, ig], g, _frexp, per(g, {R: 2}), outs=(1,))
+        _add("ldexp", [g, ig], g, _ldexp, per(g, {A: 1}))
+        _add("floatBitsToInt", [g], ig, _float_bits_to_int, {})
+        _add("intBitsToFloat", [ig], g, _int_bits_to_float, {})
     for ig in IG:
         _add("abs", [ig], ig, np.abs, per(ig, {C: 1}))
         _add("sign", [ig], ig, np.sign, per(ig, {C: 2}))

@@ -454,6 +454,8 @@ class Compiler:
         args = [self.expr(a) for a in e.args]
         if isinstance(target, ast.FunctionDef):
             return self._user_call(e, target)
+        if target.outs:
+            return self._builtin_with_outs(e, target)
         f = target.impl
         if target.name == "pow":
             f = self._pow(e, args) or f
@@ -468,6 +470,20 @@ class Compiler:
             a, b = args
             return lambda fr: f(a(fr), b(fr))
         return lambda fr: f(*[a(fr) for a in args])
+
+    def _builtin_with_outs(self, e, target):
+        """modf / frexp: the impl returns (result, out values); results are exact,
+        so no flushing or perturbing applies."""
+        ins = [self.expr(a) for i, a in enumerate(e.args) if i not in target.outs]
+        stores = [self.store(e.args[i]) for i in target.outs]
+        f = target.impl
+
+        def call(fr):
+            r, *outs = f(*[a(fr) for a in ins])
+            for store, v in zip(stores, outs):
+                store(fr, v)
+            return r
+        return call
 
     def _pow(self, e, args):
         """pow with a constant operand, rewritten as GPU compilers do (Mesa's NIR:

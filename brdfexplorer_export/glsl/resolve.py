@@ -626,7 +626,7 @@ class Resolver:
             self.err(e.pos, f"undefined function {e.name!r}")
 
         def quals(c):
-            return [p.qualifier for p in c.params] if user else ["in"] * len(c.params)
+            return [p.qualifier for p in c.params] if user else c.qualifiers
 
         def ptypes(c):
             return c.ptypes if user else c.params
@@ -670,6 +670,8 @@ class Resolver:
             self.calls.append(e)
             ret = target.ret
             return self._set(e, ret, False, False)
+        if target.outs:   # modf / frexp write an argument
+            return self._set(e, target.ret, False, False)
         return self._set(e, target.ret, all(a.const for a in args),
                          all(a.pure for a in args))
 
