@@ -131,7 +131,8 @@ def _fmt(v, unit):
     return f"{v:.3f} {unit}" if unit == "%" else f"{v:.2f}{unit}"
 
 
-def format_table(rows, src: measure.Source | None = None) -> str:
+def format_table(rows, src: measure.Source | None = None, brief: bool = False) -> str:
+    """The claims table; brief: one line a claim (no claim text, no definition)."""
     head = (f"{'id':<30} {'figure':<9} {'paper':>10} {'float32 file':>13} "
             f"{'float64 ref':>12} {'holds':>5}  {'holds up to n':>13}")
     lines = []
@@ -148,6 +149,8 @@ def format_table(rows, src: measure.Source | None = None) -> str:
                      f"{_fmt(r['measured_value'], u):>13} "
                      f"{_fmt(r['measured_float64'], u):>12} "
                      f"{'yes' if r['holds'] else 'no':>5}  {upto:>13}")
+        if brief:
+            continue
         lines.append(f"    claim: {r['claim']}")
         extra = ""
         if "at_n" in r:
@@ -222,5 +225,5 @@ def demo_step(out_dir, args) -> list[str]:
     atomic_write(txt, table + "\n")
     atomic_write(js, json.dumps(rows, indent=1) + "\n")
     held = sum(r["holds"] for r in rows)
-    return [f"paper's claims: {held} of {len(rows)} hold; table in {txt} and {js}:",
-            table]
+    return [f"paper's claims: {held} of {len(rows)} hold (claims and definitions in {txt}, "
+            f"{js}):", format_table(rows, None, brief=True)]

@@ -498,8 +498,8 @@ def demo_step(out_dir, args) -> list[str]:
     res = run_measurements("llvmpipe", quick=True, progress=Progress())
     written = write_outputs(res, folder, None)
     return [f"quick bench ({res['renderer']}, {res['seconds']:.0f} s): "
-            f"{len(written)} files in {folder}", format_cost_table(res),
-            format_error_table(res, "float32")]
+            f"{len(written)} files in {folder} (errors and stability in bench.txt)",
+            format_cost_table(res)]
 
 
 # ---------------------------------------------------------------- select
