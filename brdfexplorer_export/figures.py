@@ -11,14 +11,15 @@ import os
 
 import numpy as np
 
-from . import lobemath, lobes, measure, plots, views
+from . import lobemath, lobes, measure, plots, references, views
 from .errors import BrdfxError
 
 N_FIG = 25.0
 THETA_IN = 45.0
 X_DEG = np.linspace(0.0, 90.0, 1801)
 NAMES = ("figure2_cubic_n25", "figure3_cubic_error_vs_n", "figure4_cubic_artifact",
-         "figure5_f_and_g_n25", "figure6_gg_in_brdf_explorer")
+         "figure5_f_and_g_n25", "figure6_gg_in_brdf_explorer",
+         "figure7_every_method_error_vs_n", "figure8_octave_power_in_brdf_explorer")
 
 
 def add_command(sub) -> None:
@@ -218,7 +219,12 @@ def figure5(src, path, force):
 
 
 def figure6(src, path, force):
-    stems = ("paper_combined", "blinn_phong")
+    return _explorer_panel(src, path, force, "paper_combined", "Figure 6 panel: gg")
+
+
+def _explorer_panel(src, path, force, stem, what):
+    """Polar plot and lit sphere of one file against exact Blinn-Phong (Figure 6)."""
+    stems = (stem, "blinn_phong")
     params = {"n": N_FIG}
     series, curves = _polar_series(src, stems, params)
     fig = plots.new_figure(11, 4.6)
@@ -241,15 +247,70 @@ def figure6(src, path, force):
              "gamma 2.2)", ha="center", fontsize=8)
     db = np.max(np.abs(curves[0].b - curves[1].b))
     peak = float(np.max(curves[1].b))
-    caption = (f"Figure 6 panel: gg vs exact Blinn-Phong, n = 25, theta_in = 45: polar max "
-               f"|difference| {db:.4f} (peak {peak:.4f}, {100 * db / peak:.2f} %); lit "
+    caption = (f"{what} vs exact Blinn-Phong, n = 25, theta_in = 45: polar max "
+               f"|difference| {db:.2g} (peak {peak:.4f}, {100 * db / peak:.2g} %); lit "
                f"sphere max pixel difference {d8:.0f}/255")
     plots.footer(fig, caption)
     plots.save(fig, path, force)
     return caption
 
 
-FIGURES = (figure2, figure3, figure4, figure5, figure6)
+FIG7_N = np.unique(np.round(np.geomspace(1.0, 256.0, 40), 2))
+
+
+def figure7(src, path, force):
+    """Beyond the paper: every approximation of the registry, as Figure 3 shows the
+    cubic, with the lobe-wide absolute error beside the epicenter's relative error."""
+    rows = []
+    for m in lobes.METHODS:
+        if m.baseline:
+            continue
+        bf, prog = src.file(m.name)
+        rel, ab = [], []
+        for n in FIG7_N:
+            c = np.unique(np.concatenate([np.linspace(0.0, 1.0, 801), measure.epicenter_c(n)]))
+            v, seen = references.file_lobe(prog, bf, c, n)
+            exact = lobes.reference_exact(seen, n)
+            epi = exact >= 0.5
+            rel.append(np.max(np.abs(v - exact)[epi] / exact[epi]))
+            ab.append(np.max(np.abs(v - exact)))
+        rows.append((m.name, np.array(rel), np.array(ab)))
+    fig = plots.new_figure(8, 6.4)
+    ax1 = fig.add_axes([0.1, 0.57, 0.62, 0.36])
+    ax2 = fig.add_axes([0.1, 0.12, 0.62, 0.36])
+    for i, (name, rel, ab) in enumerate(rows):
+        kw = dict(color=plots.color(i), lw=2.2 if name == "octave_power" else 1.2,
+                  label=f"{name}.brdf")
+        ax1.semilogy(FIG7_N, np.maximum(rel, 1e-9), **kw)
+        ax2.semilogy(FIG7_N, np.maximum(ab, 1e-9), **kw)
+    ax1.axhline(2e-4, color="0.4", ls=":", lw=1, label="0.02 %")
+    ax2.axhline(0.5 / 255, color="0.4", ls=":", lw=1, label="0.5/255")
+    ax1.set_ylabel("max relative error, epicenter")
+    ax2.set_ylabel("max absolute error, lobe")
+    ax2.set_xlabel("n")
+    ax1.set_title("every method of the registry, float32 through its exported file",
+                  fontsize=9)
+    for ax in (ax1, ax2):
+        ax.set_xscale("log")
+        ax.set_xlim(1, 256)
+        ax.grid(alpha=0.3, which="both")
+    ax1.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    best = min((r for r in rows if not lobes.get(r[0]).exact), key=lambda r: r[2].max())
+    gg = next(r for r in rows if r[0] == "paper_combined")
+    caption = (f"Figure 7 (n = 1 .. 256, {len(FIG7_N)} n): best approximation {best[0]} "
+               f"(max {best[2].max():.1e} abs, {100 * best[1].max():.4f} % rel); gg max "
+               f"{gg[2].max():.3f} abs, {100 * gg[1].max():.3f} % rel")
+    plots.footer(fig, caption)
+    plots.save(fig, path, force)
+    return caption
+
+
+def figure8(src, path, force):
+    return _explorer_panel(src, path, force, "octave_power",
+                           "Figure 8 (the Figure 6 panel for this project's octave_power):")
+
+
+FIGURES = (figure2, figure3, figure4, figure5, figure6, figure7, figure8)
 
 
 def _prepare_folder(folder, fmt, force):

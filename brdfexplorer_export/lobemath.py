@@ -21,8 +21,6 @@ equal terms is ever formed (tests check them against an exact rational solve).
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 LN2 = float(np.log(2.0))

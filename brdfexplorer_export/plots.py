@@ -9,7 +9,6 @@ are written atomically (a temporary file in the same folder, then a rename).
 from __future__ import annotations
 
 import os
-import tempfile
 
 import matplotlib
 
@@ -18,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import __version__  # noqa: E402
+from .brdffile import atomic_write  # noqa: E402
 from .errors import BrdfxError  # noqa: E402
 
 MARK = f"brdfx {__version__} (brdfexplorer_export)"
@@ -78,23 +78,10 @@ def save(fig, path, force: bool = False, dpi: int = 110) -> str:
     """Write fig to path (format from the extension) atomically; returns path."""
     path = os.fspath(path)
     ext = check_output(path, force)
-    folder = os.path.dirname(os.path.abspath(path))
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".brdfx-", suffix=ext, dir=folder)
-    except OSError as exc:
-        plt.close(fig)
-        raise BrdfxError(f"cannot write: {exc.strerror}", path) from None
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=ext[1:], dpi=dpi, metadata={_META_KEY[ext]: MARK})
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except OSError as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise BrdfxError(f"cannot write: {exc.strerror}", path) from None
+        atomic_write(path, lambda fh: fig.savefig(fh, format=ext[1:], dpi=dpi,
+                                                  metadata={_META_KEY[ext]: MARK}),
+                     suffix=ext)
     finally:
         plt.close(fig)
     return path
