@@ -38,14 +38,16 @@ def _describe_delivery(spec: ExportSpec, methods) -> str:
     d = spec.delivery
     if not any(m.has_coefficients for m in methods):
         return "none (n only)"
-    form = "stable t-form" if d.form == "stable" else "paper-faithful monomial form"
+    form = ""
+    if any(len(m.forms) > 1 for m in methods):  # only the paper's methods have two forms
+        form = " (stable t-form)" if d.form == "stable" else " (paper-faithful monomial form)"
     if d.mode == "literal":
-        return f"literal, baked for n = {glsl_float(d.n)} ({form})"
+        return f"literal, baked for n = {glsl_float(d.n)}{form}"
     if d.mode == "table":
         lo, hi = d.n_range
         return (f"table over integer n = {lo:g} .. {hi:g}, linear interpolation for "
-                f"fractional n ({form})")
-    return f"closed form in the shader from n ({form})"
+                f"fractional n{form}")
+    return f"closed form in the shader from n{form}"
 
 
 def _parameters(spec: ExportSpec, argument: str) -> list[Parameter]:
