@@ -24,7 +24,8 @@ def add_commands(sub) -> None:
     p.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
                    help="slider range of n (default 1 256)")
     p.add_argument("--coefficients", choices=lobes.MODES, default=None,
-                   help="how coefficients reach the shader (default: table)")
+                   help="how coefficients reach the shader (default: the method's own, "
+                   "table for the paper's methods)")
     p.add_argument("--n", type=float, help="the fixed n of --coefficients literal")
     p.add_argument("--form", choices=lobes.FORMS, default=None,
                    help="stable (default) or the paper's monomial form")
@@ -106,10 +107,6 @@ def run_export(args) -> int:
             return 1
         print(f"{len(specs)} files in {args.output} are up to date")
         return 0
-    for m in {n for s in specs for n in s.methods}:
-        d = specs[0].delivery
-        if d.form not in lobes.get(m).forms:
-            raise BrdfxError(f"method {m} has no {d.form!r} form")
     paths = export.write_specs(specs, args.output, force=args.force)
     for path in paths:
         print(f"wrote {path}")
