@@ -4,9 +4,11 @@ Every part of the package (export, evaluation, plots, bench, select) iterates ov
 `METHODS`; a new approximation appears everywhere by being added here once.
 
 A method's GLSL is a function `float lobe_<name>(float c, float n)` with c already
-clamped to >= 0, plus shared helper blocks (coefficient tables, the closed-form
-coefficient routine) that are emitted once per file even when several methods use
-them. Coefficients reach the shader in one of three ways (`Delivery.mode`):
+clamped to >= 0 (a method with `sigma` also defines `lobe_<name>_s(float s, float n)`,
+s = 1 - c, which a BRDF computes without cancellation), plus shared helper blocks
+(coefficient tables, the closed-form coefficient routine) that are emitted once per
+file even when several methods use them. Coefficients reach the shader in one of
+three ways (`Delivery.mode`; `Method.modes` says which a method offers):
 
 - "literal":     baked for one fixed n (the file then has no n slider);
 - "table":       `const float[]` over integer n in the range, linearly interpolated
