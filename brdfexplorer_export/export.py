@@ -145,8 +145,8 @@ def build(spec: ExportSpec) -> BrdfFile:
         ("n: fixed at " + glsl_float(d.n)) if literal else f"n range: {lo:g} .. {hi:g} (slider n)",
         f"coefficients: {_describe_delivery(spec, methods)}",
         "argument: " + ("R.V (Phong)" if argument == "RdotV" else "N.H (Blinn)")
-        + "; use_RdotV switches it. Defaults give exactly vec3(lobe) with "
-          "divide_by_NdotL off.",
+        + "; use_RdotV switches it. With the defaults and divide_by_NdotL "
+          "switched off, the file returns exactly vec3(lobe).",
     ]
     if spec.compare:
         comments.append("show_<method>: the first checked method is shown (none: exact "
