@@ -41,14 +41,8 @@ def with_slow_method(monkeypatch):
 
 
 @pytest.fixture(scope="module")
-def ctx():
-    from brdfexplorer_export import gl
-    try:
-        c = gl.context()
-    except gl.GLUnavailable as exc:
-        if gl.gl_required():
-            pytest.fail(f"BRDFX_REQUIRE_GL is set but no GL context: {exc}")
-        pytest.skip(f"no EGL/OpenGL context on this machine: {exc}")
+def ctx(gl_context):
+    c = gl_context  # conftest: skipped visibly without EGL, a failure under BRDFX_REQUIRE_GL
     if c.version_code < 430:
         pytest.skip(f"compute shaders need GL 4.3, have {c.version_code}")
     return c

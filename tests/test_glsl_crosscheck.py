@@ -31,13 +31,9 @@ REFERENCE = os.environ.get("BRDFX_REFERENCE_BRDFS")
 
 
 @pytest.fixture(scope="module")
-def glctx():
-    try:
-        return gl.context()
-    except gl.GLUnavailable as exc:
-        if gl.gl_required():
-            pytest.fail(f"BRDFX_REQUIRE_GL is set but no GL context: {exc}")
-        pytest.skip(f"no OpenGL 4.1 context for the Mesa cross-check: {exc}")
+def glctx(gl_context):
+    # the skip-or-fail rule (BRDFX_REQUIRE_GL) lives in conftest.gl_context
+    return gl_context
 
 
 def _check(path, trials, n, hemisphere, frame, seed):
