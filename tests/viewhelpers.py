@@ -53,3 +53,41 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
 }
 ::end shader
 """
+
+
+def line_points(ax, lines=None, step_px=0.5):
+    """Display-space points every step_px along each visible line of ax (or `lines`):
+    {line: (K, 2) array}, NaN gaps left out."""
+    import numpy as np
+    out = {}
+    for line in (ax.get_lines() if lines is None else lines):
+        if not line.get_visible():
+            continue
+        xy = ax.transData.transform(np.column_stack(line.get_data()).astype(float))
+        pts = []
+        for a, b in zip(xy[:-1], xy[1:]):
+            if not (np.isfinite(a).all() and np.isfinite(b).all()):
+                continue
+            k = max(2, int(np.hypot(*(b - a)) / step_px) + 1)
+            pts.append(a + np.linspace(0, 1, k)[:, None] * (b - a))
+        if pts:
+            out[line] = np.concatenate(pts)
+    return out
+
+
+def lines_through(box, points, pad=0.0):
+    """The lines of `points` (line_points' dict) with a point inside box."""
+    hit = []
+    for line, p in points.items():
+        inside = ((p[:, 0] > box.x0 - pad) & (p[:, 0] < box.x1 + pad)
+                  & (p[:, 1] > box.y0 - pad) & (p[:, 1] < box.y1 + pad))
+        if inside.any():
+            hit.append(line)
+    return hit
+
+
+def pixels(fig):
+    """The figure as drawn by Agg: (H, W, 3) uint8, row 0 at the top."""
+    import numpy as np
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()

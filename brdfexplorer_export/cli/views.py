@@ -1,17 +1,11 @@
 """`brdfx polar|cartesian|sphere|lobe3d`: BRDF Explorer's views, headless."""
 from __future__ import annotations
 
-import os
-import textwrap
-
-import numpy as np
-
-from ..analysis import references
 from ..backends import open_program
 from ..brdf import params as P
 from ..brdf.file import load_file
 from ..errors import BrdfxError
-from ..views import framing, geometry, plots
+from ..views import compose, framing, geometry, plots
 from .common import (add_backend, add_force, add_param, check_precision, finite,
                      positive)
 
@@ -66,6 +60,9 @@ def add_commands(sub) -> None:
                        "incident side on the left.")
     add_view_options(p)
     add_plot_options(p)
+    p.add_argument("--bare", action="store_true",
+                   help="the plot area alone, 512 x 300 pixels like BRDF Explorer's "
+                        "widget: no title, legend or footer")
     p.set_defaults(func=run_polar, command_name="polar")
 
     p = sub.add_parser("cartesian", help="value against theta_V in the plane of incidence")
@@ -103,17 +100,9 @@ def add_commands(sub) -> None:
 
 # ---------------------------------------------------------------- loading
 
-def load_programs(paths, backend: str):
-    """[(path, BrdfFile, program)]; BrdfxError (exit 2) for a bad file or backend."""
-    out = []
-    for path in paths:
-        bf = load_file(path)
-        out.append((path, bf, open_program(path, backend)))
-    return out
-
-
 def prepare(args):
-    """Validate options and the output path, load files, apply --param."""
+    """Validate options and the output path, load files, apply --param:
+    (output path, [compose.Item], compose.Options)."""
     check_precision(args)
     if not (0.0 <= args.theta_in <= 90.0):
         raise BrdfxError(f"--theta-in {args.theta_in:g}: must be 0 .. 90 degrees")
@@ -122,9 +111,14 @@ def prepare(args):
     out = args.output or f"{args.command_name}.png"
     plots.check_output(out, args.force)
     assignments = P.parse_assignments(args.param)
-    loaded = load_programs(args.files, args.backend)
+    loaded = [(path, load_file(path), open_program(path, args.backend))
+              for path in args.files]
     settings = P.settings_for([bf for _, bf, _ in loaded], assignments)
-    return out, loaded, settings
+    items = [compose.Item(path, bf, prog, s) for (path, bf, prog), s in zip(loaded, settings)]
+    opts = compose.Options(**{k: getattr(args, k) for k in (
+        "theta_in", "phi_in", "channel", "ndotl", "log", "precision", "backend", "view",
+        "vmax", "diff", "reference", "bare") if hasattr(args, k)})
+    return out, items, opts
 
 
 def check_frame_options(args) -> None:
@@ -139,176 +133,23 @@ def check_frame_options(args) -> None:
         raise BrdfxError("--diff and --reference cannot be combined")
 
 
-def label_of(path, settings: dict, all_settings) -> str:
-    name = os.path.basename(os.fspath(path))
-    if len({P.describe(s) for s in all_settings}) > 1 and settings:
-        name += f" ({P.describe(settings)})"
-    return name
-
-
-def options_text(args) -> str:
-    parts = [f"theta_in={args.theta_in:g}", f"phi_in={args.phi_in:g}"]
-    for flag in ("log", "ndotl"):
-        if getattr(args, flag, False):
-            parts.append(flag)
-    if getattr(args, "channel", "lum") != "lum":
-        parts.append(f"channel={args.channel}")
-    common = {P.describe(s) for s in getattr(args, "_settings", [])}
-    if len(common) == 1 and next(iter(common)):
-        parts.append(next(iter(common)))
-    return ", ".join(parts) + f"; {args.backend} {args.precision}"
-
-
-def _reference_series(kind, path, bf, settings, curve, args, i):
-    """Dashed float64 reference and dotted exact lobe for a generated file."""
-    fm = references.file_method(bf)
-    if fm is None:
-        print(f"note: {path}: no '# method:' header naming a registry method; "
-              "no reference drawn")
-        return []
-    out = []
-    L = np.broadcast_to(curve.L, curve.V.shape)
-    ref = references.reference_brdf(fm, bf, settings, L, curve.V)
-    if ref is None:
-        return []
-    b = geometry.plotted_value(ref, curve.L, args.channel, args.ndotl, args.log)
-    name = os.path.basename(os.fspath(path))
-    out.append((b, dict(color=plots.color(i), style="--", width=1.0,
-                        label=f"{name}: float64 reference")))
-    p = references.defaults(bf)
-    p.update(settings)
-    shown = fm.shown(p)
-    if shown is not None and not shown.exact:
-        from .. import lobes
-        ex = references.reference_brdf(fm, bf, settings, L, curve.V,
-                                       lobe_fn=lobes.reference_exact)
-        bx = geometry.plotted_value(ex, curve.L, args.channel, args.ndotl, args.log)
-        out.append((bx, dict(color="black", style=":", width=1.2,
-                             label=f"{name}: exact cos^n")))
-    return out
+def finish(composed: compose.Composed, out, force: bool) -> int:
+    for line in composed.lines:
+        print(line)
+    print(f"wrote {plots.save(composed.fig, out, force, dpi=composed.dpi)}")
+    return 0
 
 
 # ---------------------------------------------------------------- commands
 
 def run_polar(args) -> int:
-    out, loaded, settings = prepare(args)
-    args._settings = settings
-    curves = [geometry.polar_curve(prog, args.theta_in, args.phi_in, s, args.channel,
-                                   args.ndotl, args.log, args.precision)
-              for (_, _, prog), s in zip(loaded, settings)]
-    labels = [label_of(path, s, settings) for (path, _, _), s in zip(loaded, settings)]
-    if args.diff:
-        series, title, summary = _diff_polar(curves, labels)
-    else:
-        series, title, summary = [], "polar plot: ", None
-        for i, ((path, bf, _), s, c) in enumerate(zip(loaded, settings, curves)):
-            series.append(dict(xy=c.xy, label=labels[i], color=plots.color(i)))
-            if args.reference:
-                for b, style in _reference_series("polar", path, bf, s, c, args, i):
-                    xy = np.stack([b * np.cos(c.angle), b * np.sin(c.angle)], -1)
-                    series.append(dict(xy=xy, **style))
-    fig = plots.new_figure(7.5, 4.8)
-    ax = fig.add_axes([0.02, 0.06, 0.96, 0.86])
-    frame = plots.polar_axes(ax, series, args.theta_in, title + options_text(args),
-                             log=args.log, view=args.view, vmax=args.vmax,
-                             least=0.0 if args.diff else 1.0)
-    _report(frame, summary)
-    print(f"wrote {plots.save(fig, out, args.force)}")
-    return 0
-
-
-def _diff_values(b_a, b_b, labels):
-    d = np.asarray(b_a, dtype=np.float64) - np.asarray(b_b, dtype=np.float64)
-    i = int(np.nanargmax(np.abs(d))) if np.isfinite(d).any() else 0
-    return d, i, f"A - B with A = {labels[0]}, B = {labels[1]}"
-
-
-def _diff_polar(curves, labels):
-    """|A - B| as the radius, solid where A > B and dashed where A < B."""
-    d, i, what = _diff_values(curves[0].b, curves[1].b, labels)
-    ang = curves[0].angle
-    r = np.abs(d)
-    series = []
-    for sign, style, name in ((1, "-", "A > B"), (-1, "--", "A < B")):
-        rr = np.where(np.sign(d) == sign, r, np.nan)
-        series.append(dict(xy=np.stack([rr * np.cos(ang), rr * np.sin(ang)], -1),
-                           label=f"|A - B| where {name}", style=style,
-                           color=plots.color(0 if sign > 0 else 1)))
-    y = np.degrees(ang[i]) - 90.0           # > 0: V on the incident side
-    summary = (f"{what}: max |A - B| = {abs(d[i]):.3g} with V {abs(y):.1f} deg from N on "
-               f"the {'incident' if y > 0 else 'mirror'} side (A - B = {d[i]:+.3g})")
-    return series, f"polar |A - B| ({what}): ", summary
-
-
-def _report(frame, summary) -> None:
-    if summary:
-        print(summary)
-    if frame.note():
-        print(f"note: {frame.note()}")
+    out, items, opts = prepare(args)
+    return finish(compose.polar(items, opts), out, args.force)
 
 
 def run_cartesian(args) -> int:
-    out, loaded, settings = prepare(args)
-    args._settings = settings
-    x = np.degrees(geometry.cartesian_thetas())
-    curves = [geometry.cartesian_curve(prog, args.theta_in, args.phi_in, args.phi_v, s,
-                                       args.channel, args.ndotl, args.log, args.precision)
-              for (_, _, prog), s in zip(loaded, settings)]
-    labels = [label_of(path, s, settings) for (path, _, _), s in zip(loaded, settings)]
-    ylabel = ("log10(b + 1)" if args.log else "b") + (" * N.L" if args.ndotl else "")
-    phi_v = args.phi_in if args.phi_v is None else args.phi_v
-    caption = f"cartesian plot (phi_V={phi_v:g}): " + options_text(args)
-    if args.diff:
-        return _diff_cartesian(args, out, x, curves, labels, caption)
-    series = []
-    for i, ((path, bf, _), s, c) in enumerate(zip(loaded, settings, curves)):
-        series.append(dict(x=x, y=c.b, label=labels[i], color=plots.color(i)))
-        if args.reference:
-            for b, style in _reference_series("cartesian", path, bf, s, c, args, i):
-                series.append(dict(x=x, y=b, **style))
-    fig = plots.new_figure(7.5, 4.5)
-    ax = fig.add_subplot(111)
-    frame = plots.cartesian_axes(ax, series, args.theta_in, ylabel, caption,
-                                 view=args.view, vmax=args.vmax)
-    fig.tight_layout()
-    _report(frame, None)
-    print(f"wrote {plots.save(fig, out, args.force)}")
-    return 0
-
-
-def _diff_cartesian(args, out, x, curves, labels, caption) -> int:
-    """A - B (linear, framed) above |A - B| (log scale, so float noise shows too)."""
-    d, i, what = _diff_values(curves[0].b, curves[1].b, labels)
-    fig = plots.new_figure(7.5, 6.4)
-    ax1 = fig.add_axes([0.11, 0.56, 0.85, 0.34])
-    ax2 = fig.add_axes([0.11, 0.09, 0.85, 0.34])
-    frame = plots.cartesian_axes(ax1, [dict(x=x, y=d, label=what, color=plots.color(0))],
-                                 args.theta_in, "A - B", "difference, " + caption,
-                                 view=args.view, vmax=args.vmax, signed=True)
-    ax1.set_xlabel("")
-    absd = np.abs(d)
-    shown = np.where(absd > 0, absd, np.nan)
-    ax2.semilogy(x, shown, color=plots.color(1), lw=1.4, label="|A - B| (zeros not drawn)")
-    ax2.set_xlim(-90, 90)
-    ax2.set_xticks([-90, -45, 0, 45, 90])
-    ax2.set_xlabel("theta_V (degrees; + = mirror side)")
-    ax2.set_ylabel("|A - B|")
-    ax2.grid(alpha=0.3, which="both")
-    ax2.legend(fontsize=8, frameon=False)
-    summary = (f"{what}: max |A - B| = {absd[i]:.3g} at theta_V = {x[i]:+.1f} deg "
-               f"(A - B = {d[i]:+.3g}); equal at {int((d == 0).sum())} of {d.size} samples")
-    ax2.set_title(textwrap.fill(summary, 110), fontsize=8)
-    _report(frame, summary)
-    print(f"wrote {plots.save(fig, out, args.force)}")
-    return 0
-
-
-def light_words(args) -> str:
-    """The light direction in words: BRDF Explorer doubles theta by default."""
-    if args.no_double_theta:
-        return f"light theta {args.theta_in:g}, phi {args.phi_in:g} deg"
-    return (f"light theta {2 * args.theta_in:g} deg (theta_in {args.theta_in:g} doubled, "
-            f"as BRDF Explorer does), phi {args.phi_in:g}")
+    out, items, opts = prepare(args)
+    return finish(compose.cartesian(items, opts, args.phi_v), out, args.force)
 
 
 def run_sphere(args) -> int:
@@ -316,47 +157,12 @@ def run_sphere(args) -> int:
         raise BrdfxError(f"--size {args.size}: must be 8 .. 4096")
     if args.gamma <= 0:
         raise BrdfxError(f"--gamma {args.gamma:g}: must be > 0")
-    out, loaded, settings = prepare(args)
-    args._settings = settings
-    images, labels = [], []
-    for (path, bf, prog), s in zip(loaded, settings):
-        sph = geometry.sphere_image(prog, args.theta_in, args.phi_in, s, args.size,
-                                    args.exposure, args.gamma, 1.0, not args.no_ndotl,
-                                    not args.no_double_theta, args.precision)
-        images.append(sph.image)
-        labels.append(label_of(path, s, settings))
-        if sph.nonfinite:
-            print(f"note: {path}: {sph.nonfinite} pixels have a non-finite BRDF value "
-                  "(drawn black)")
-    words = (f"{light_words(args)}, exposure {args.exposure:g}, gamma {args.gamma:g}"
-             + ("" if args.no_ndotl else ", * N.L"))
-    light = (f"light theta {args.theta_in:g} deg" if args.no_double_theta else
-             f"light theta {2 * args.theta_in:g} deg = 2 x {args.theta_in:g} "
-             "(BRDF Explorer's double theta)")
-    fig = plots.sphere_figure(images, labels, f"{light}\nphi {args.phi_in:g}, exposure "
-                              f"{args.exposure:g}, gamma {args.gamma:g}"
-                              + ("" if args.no_ndotl else ", * N.L"))
-    print(f"lit sphere: {words}; {args.backend} {args.precision}")
-    print(f"wrote {plots.save(fig, out, args.force, dpi=plots.SPHERE_DPI)}")
-    return 0
+    out, items, opts = prepare(args)
+    return finish(compose.sphere(items, opts, args.size, args.exposure, args.gamma,
+                                 not args.no_ndotl, not args.no_double_theta),
+                  out, args.force)
 
 
 def run_lobe3d(args) -> int:
-    out, loaded, settings = prepare(args)
-    args._settings = settings
-    surfaces = []
-    L = None
-    tt, _, _ = geometry.hemisphere_grid()
-    for i, ((path, bf, prog), s) in enumerate(zip(loaded, settings)):
-        pts, _, L = geometry.lobe3d_surface(prog, args.theta_in, args.phi_in, s,
-                                            args.channel, args.ndotl, args.log,
-                                            precision=args.precision)
-        surfaces.append(dict(points=pts, theta_v=np.degrees(tt),
-                             label=label_of(path, s, settings), color=plots.color(i)))
-    fig = plots.new_figure(7.0, 5.0)
-    ax = fig.add_subplot(111, projection="3d")
-    frame = plots.lobe3d_axes(ax, surfaces, L, "3D lobe: " + options_text(args),
-                              view=args.view, vmax=args.vmax)
-    _report(frame, None)
-    print(f"wrote {plots.save(fig, out, args.force)}")
-    return 0
+    out, items, opts = prepare(args)
+    return finish(compose.lobe3d(items, opts), out, args.force)

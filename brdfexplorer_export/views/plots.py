@@ -23,16 +23,36 @@ MARK = f"brdfx ({outputs.GENERATOR})"
 FORMATS = (".png", ".svg", ".pdf")
 _META_KEY = {".png": "Software", ".svg": "Creator", ".pdf": "Creator"}
 
-# BRDF Explorer's polar-plot colours (PlotPolarWidget::paintGL)
-_C = 173.0 / 255.0
-_C2 = 226.0 / 255.0
-NORMAL_COLOR = (_C * 0.8, 0.85, _C * 0.8)     # (c, 1, c), darkened a little for print
-INCIDENT_COLOR = (_C * 0.7, 0.8, 0.85)        # (c, 1, 1)
-MIRROR_COLOR = (0.85, _C * 0.7, 0.85)         # (1, c, 1)
-HEMISPHERE_COLOR = (_C2 * 0.9, _C2 * 0.9, _C)  # (c2, c2, c)
+def _rgb(*c):
+    return tuple(v / 255.0 for v in c)
+
+
+# BRDF Explorer's polar plot (PlotPolarWidget::paintGL, ParameterGroupWidget's
+# drawColors), as its window shows them: guides (173, 255, 173) etc., a 2.5-pixel
+# line shader that fades to its edges (Plots.frag), so they read thin and pale; the
+# lobes 3 pixels wide in 0.65-level colours; the surface line black faded to grey 99.
+BX_NORMAL = _rgb(173, 255, 173)
+BX_INCIDENT = _rgb(173, 255, 255)
+BX_MIRROR = _rgb(255, 173, 255)
+BX_HEMISPHERE = _rgb(226, 226, 173)
+BX_SURFACE = _rgb(99, 99, 99)
+BX_COLORS = (_rgb(166, 0, 0), _rgb(0, 166, 0), _rgb(0, 0, 166), _rgb(166, 166, 0),
+             _rgb(0, 166, 166), _rgb(166, 0, 166), _rgb(166, 166, 166))
+BX_GUIDE_PX = 2.0              # line widths in pixels of the written image
+BX_LOBE_PX = 3.0
+# the label colours: the guides' hues, dark enough to read on white
+NORMAL_COLOR, INCIDENT_COLOR, MIRROR_COLOR = _rgb(138, 217, 138), _rgb(121, 204, 217), \
+    _rgb(217, 121, 217)
+HEMISPHERE_COLOR = _rgb(203, 203, 173)
+LABEL_COLORS = {"N": "#4d8a4d", "L": "#3f8290", "R": "#8f4f8f"}
 SPHERE_DPI = 100
 COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
           "#e377c2", "#17becf", "#7f7f7f", "#bcbd22")
+
+
+def bx_color(i: int):
+    """BRDF Explorer's colour for the i-th file it loads."""
+    return BX_COLORS[i % len(BX_COLORS)]
 
 
 def color(i: int) -> str:
@@ -82,14 +102,33 @@ def frame_text(ax, frame: framing.Frame, extra: str = "") -> None:
             ha="left", va="top", wrap=True)
 
 
+def _px(ax, px: float) -> float:
+    """A line width of px pixels of the written image, in points."""
+    return px * 72.0 / ax.figure.dpi
+
+
+def _guide_end(d, g: float, frame: framing.Frame) -> float:
+    """How far along unit direction d (x, y) from the origin a guide of length g
+    stays inside the frame."""
+    t = g
+    if abs(d[0]) > 1e-12:
+        t = min(t, (frame.xlim[1] if d[0] > 0 else -frame.xlim[0]) / abs(d[0]))
+    if d[1] > 1e-12:
+        t = min(t, frame.ylim[1] / d[1])
+    return t
+
+
 def polar_axes(ax, series, theta_in: float, caption: str | None = None,
                log: bool = False, view: str = "bx", vmax: float | None = None,
-               note: bool = True, least: float = 1.0) -> framing.Frame:
+               note: bool = True, least: float = 1.0,
+               legend: bool = True, scale_mark: bool = True) -> framing.Frame:
     """Draw polar curves as BRDF Explorer does: radius b in direction (cos a, sin a),
     incident side left, normal, surface line, incident and mirror directions and the
-    unit hemisphere, framed by `framing` (view "bx" or "fit", --max). series: dicts
-    with 'xy' (S, 2), 'label', 'color', optional 'style' and 'width'. Returns the
-    frame (with the clipped sample counts)."""
+    unit hemisphere, framed by `framing` (view "bx" or "fit", --max); "bx" also in
+    BRDF Explorer's colours and line widths. series: dicts with 'xy' (S, 2), 'label',
+    'color', optional 'style' and 'width'. The N, L and R labels sit beside their
+    guides (never on a guide line); the legend and the frame's words go under the
+    plot area. Returns the frame (with the clipped sample counts)."""
     curves = []
     for s in series:
         xy = np.asarray(s["xy"], dtype=np.float64)
@@ -97,26 +136,41 @@ def polar_axes(ax, series, theta_in: float, caption: str | None = None,
     frame = framing.polar_frame(view, curves, vmax, least)
     g = frame.guide
     ti = np.radians(theta_in)
-    ax.plot([-g, g], [0, 0], color="black", lw=1.2, zorder=1)                # surface
-    ax.plot([0, 0], [0, g], color=NORMAL_COLOR, lw=2, zorder=1)               # normal
-    ax.plot([0, -g * np.sin(ti)], [0, g * np.cos(ti)], color=INCIDENT_COLOR, lw=2,
-            zorder=1)
-    ax.plot([0, g * np.sin(ti)], [0, g * np.cos(ti)], color=MIRROR_COLOR, lw=2, zorder=1)
+    bx = view == "bx"
+    colors = ((BX_SURFACE, BX_NORMAL, BX_INCIDENT, BX_MIRROR, BX_HEMISPHERE) if bx else
+              ((0, 0, 0), NORMAL_COLOR, INCIDENT_COLOR, MIRROR_COLOR, HEMISPHERE_COLOR))
+    lw = _px(ax, BX_GUIDE_PX) if bx else 1.6
+    surface, normal, incident, mirror, hemi = colors
+    dirs = {"N": (0.0, 1.0), "L": (-np.sin(ti), np.cos(ti)), "R": (np.sin(ti), np.cos(ti))}
+    ax.plot([-g, g], [0, 0], color=surface, lw=lw, zorder=1, solid_capstyle="butt")
+    for name, col in (("N", normal), ("L", incident), ("R", mirror)):
+        d = dirs[name]
+        ax.plot([0, d[0] * g], [0, d[1] * g], color=col, lw=lw, zorder=1,
+                solid_capstyle="butt")
     a = np.linspace(0, np.pi, 181)
-    ax.plot(np.cos(a), np.sin(a), color=HEMISPHERE_COLOR, lw=1, zorder=1)   # radius 1
-    ax.text(-g * np.sin(ti) * 0.97, g * np.cos(ti) * 0.97, "L", color="#4a8a99",
-            ha="right", va="bottom", fontsize=9, clip_on=True)
-    ax.text(g * np.sin(ti) * 0.97, g * np.cos(ti) * 0.97, "R", color="#995a99",
-            ha="left", va="bottom", fontsize=9, clip_on=True)
-    ax.text(0.02 * g, g * 0.98, "N", color="#4d8a4d", fontsize=9, va="top", clip_on=True)
-    ax.text(1.0, -0.01, "1" if not log else "1: log10(b+1) = 1, b = 9", color="#888888",
-            fontsize=7, ha="center", va="top", clip_on=True)
+    ax.plot(np.cos(a), np.sin(a), color=hemi, lw=lw, zorder=1)   # radius 1
+    # each label in the quarter beside its line's tip that no guide passes through:
+    # L (up-left line) below-left of its tip, R below-right, N to the right
+    for name, (ha, va, off) in (("L", ("right", "top", (-4, -2))),
+                                ("R", ("left", "top", (4, -2))),
+                                ("N", ("left", "top", (4, 0)))):
+        d = dirs[name]
+        t = 0.92 * _guide_end(d, g, frame)
+        ax.annotate(name, (d[0] * t, d[1] * t), xytext=off, textcoords="offset points",
+                    color=LABEL_COLORS[name], ha=ha, va=va, fontsize=9,
+                    fontweight="bold", annotation_clip=True)
+    if scale_mark:
+        ax.text(1.0, -0.01, "1" if not log else "1: log10(b+1) = 1, b = 9",
+                color="#888888", fontsize=7, ha="center", va="top", clip_on=True)
     for s in series:
         x, y, k = framing.clip_polyline(*np.asarray(s["xy"]).T, frame)
         if s.get("label"):
             frame.clipped[s["label"]] = k
+        width = s.get("width", 1.8)
+        if bx and s.get("style", "-") == "-" and "width" not in s:
+            width = _px(ax, BX_LOBE_PX)
         ax.plot(x, y, color=s.get("color", "C0"), ls=s.get("style", "-"),
-                lw=s.get("width", 1.8), label=s.get("label"), zorder=3)
+                lw=width, label=s.get("label"), zorder=3)
     ax.set_xlim(*frame.xlim)
     ax.set_ylim(*frame.ylim)
     ax.set_aspect("equal", adjustable="box")
@@ -124,12 +178,15 @@ def polar_axes(ax, series, theta_in: float, caption: str | None = None,
     ax.set_yticks([])
     for spine in ax.spines.values():
         spine.set_visible(False)
-    if any(s.get("label") for s in series):
-        ax.legend(loc="upper left", fontsize=8, frameon=False)
+    words = "; ".join(t for t in (frame.rule, frame.note()) if t) if note else ""
+    if legend and any(s.get("label") for s in series):
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.005), fontsize=8,
+                  frameon=False, ncol=2 if len(series) > 3 else 1,
+                  title=words or None, title_fontsize=6.5, alignment="left")
+    elif words:
+        frame_text(ax, frame)
     if caption:
         ax.set_title(caption, fontsize=8)
-    if note:
-        frame_text(ax, frame)
     return frame
 
 
