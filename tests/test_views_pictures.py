@@ -14,35 +14,97 @@ from viewhelpers import (BRDFS, overlapping, png_size,
                          text_boxes)
 
 
-@pytest.mark.parametrize("size", [256, 480, 1024])
+def sphere_rows(size, lines=2):
+    """(top, bottom) caption bands: the PNG is size + top + bottom pixels high."""
+    return plots.sphere_bands(size, lines)
+
+
+@pytest.mark.parametrize("size", [96, 256, 480])
 def test_sphere_size_is_the_image_size(tmp_path, capsys, backend, size):
     out = tmp_path / "s.png"
+    top, bottom = sphere_rows(size)
     assert main(["sphere", str(BRDFS / "blinn_phong.brdf"), "--size", str(size),
                  "--backend", backend, "-o", str(out)]) == 0
-    assert png_size(out) == (size, size)
+    assert png_size(out) == (size, size + top + bottom)
     printed = capsys.readouterr().out
     assert "light theta 90 deg (theta_in 45 doubled" in printed   # said in words
     assert main(["sphere", str(BRDFS / "blinn_phong.brdf"), str(BRDFS / "schlick.brdf"),
                  "--size", str(size), "--backend", backend, "-o", str(out)]) == 0
-    assert png_size(out) == (2 * size, size)
+    assert png_size(out) == (2 * size, size + top + bottom)
     capsys.readouterr()
+
+
+def test_sphere_pixels_rounded_as_brdf_explorer(tmp_path, capsys):
+    """GL writes round(x * 255): the 0.25 background is 64 and a saturated pixel 255
+    (truncation gave 63 and 254); the sphere's pixels are the image's, one to one."""
+    import matplotlib.image
+    size = 128
+    out = tmp_path / "s.png"
+    assert main(["sphere", str(BRDFS / "blinn_phong.brdf"), "--size", str(size),
+                 "--exposure", "3", "-o", str(out)]) == 0
+    capsys.readouterr()
+    png = np.round(matplotlib.image.imread(out)[..., :3] * 255).astype(int)
+    top, _ = sphere_rows(size)
+    disc = png[top:top + size]
+    sph = geometry.sphere_image(open_program(BRDFS / "blinn_phong.brdf", "numpy"),
+                                size=size, exposure=3)
+    assert disc[0, 0].tolist() == [64, 64, 64]
+    assert disc.max() == 255
+    assert np.array_equal(disc, geometry.to_8bit(sph.image))
+
+
+SHADOW = """analytic
+::begin parameters
+float k 0 1 1
+::end parameters
+::begin shader
+vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
+{
+    return vec3(k / dot(N, L));
+}
+::end shader
+"""
+
+
+def test_shadow_line_as_brdf_explorer_draws_it(tmp_path):
+    """A BRDF k / N.L times N.L is k wherever N.L > 0, however small: the shadow line's
+    pixels are lit or black by the sign of N.L that BRDF Explorer's float light
+    direction gives. At theta 2 x 45 deg its cos is -4.4e-8 in float, so the pixels
+    with x = -y (N.L = 0 exactly) are black; a float64 light (cos = 6e-17) lit them."""
+    path = tmp_path / "shadow.brdf"
+    path.write_text(SHADOW)
+    size = 64
+    sph = geometry.sphere_image(open_program(path, "numpy"), size=size)
+    L = geometry.sphere_light()
+    assert L[2] < 0 and abs(L[2]) < 1e-7
+    line = [sph.image[i, i] for i in range(size) if sph.inside[i, i]]   # world x = -y
+    assert len(line) > 20 and np.all(np.asarray(line) == 0.0)
+    lit = [sph.image[i, i + 2] for i in range(size - 2) if sph.inside[i, i + 2]]
+    assert np.all(np.asarray(lit) > 0.99)          # one step to the lit side: k = 1
 
 
 @pytest.mark.parametrize("size", [128, 256, 1024])
 def test_sphere_titles_inside_and_apart(size):
     img = np.full((size, size, 3), 0.25)
     names = ["paper_combined_closed_form.brdf", "blinn_phong.brdf"]
-    fig = plots.sphere_figure([img, img], names,
-                              "light theta 90 deg = 2 x 45 (BRDF Explorer's double "
-                              "theta)\nphi 45, exposure 0, gamma 2.2, * N.L")
+    footer = ("light theta 90 deg = 2 x 45 (BRDF Explorer's double "
+              "theta)\nphi 45, exposure 0, gamma 2.2, * N.L")
+    fig = plots.sphere_figure([img, img], names, footer)
     boxes = text_boxes(fig)
     assert {t for t, _ in boxes} >= set(names)         # the names always fit
     W, H = fig.bbox.width, fig.bbox.height
-    assert (W, H) == (2 * size, size)
+    top, bottom = sphere_rows(size)
+    assert (W, H) == (2 * size, size + top + bottom)
+    r = size / 2 / geometry.SPHERE_MARGIN
     for t, b in boxes:                        # each text inside one panel
         panel = int((b.x0 + b.x1) / 2 // size)
         assert panel * size - 0.5 <= b.x0 and b.x1 <= (panel + 1) * size + 0.5, t
         assert 0 <= b.y0 and b.y1 <= H, t
+        # and off the sphere: the disc is centred in the panel, between the bands
+        cx, cy = panel * size + size / 2, bottom + size / 2
+        nx = np.clip(cx, b.x0, b.x1) - cx
+        ny = np.clip(cy, b.y0, b.y1) - cy
+        assert np.hypot(nx, ny) >= r, t
     assert not overlapping(boxes)
     plots.plt.close(fig)
 

@@ -84,8 +84,8 @@ def add_commands(sub) -> None:
                         "by default)")
     p.add_argument("--size", type=int, default=256,
                    help="pixels per side of each sphere image (default 256); a PNG is "
-                        "N*SIZE x SIZE pixels for N files, the names drawn in it from 128 "
-                        "pixels up")
+                        "N*SIZE pixels wide for N files and SIZE high, plus bands above "
+                        "and below with the names and settings from 128 pixels up")
     p.set_defaults(func=run_sphere, command_name="sphere")
 
     p = sub.add_parser("lobe3d", help="the lobe over the hemisphere as a 3D surface")

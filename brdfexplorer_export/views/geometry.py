@@ -22,7 +22,9 @@ plots.py; this module only computes numbers, so tests can check them directly.
   BRDF Explorer); pixel = clamp(pow(max(BRDF, 0) * N.L * brightness * 2^exposure,
   1/gamma), 0, 1) with gamma 2.2, exposure 0, N.L on by default; background 0.25 grey;
   the sphere fills 1/1.1 of the smaller image side. Where N.L < 0 the product is
-  negative and pow() of it is undefined in GLSL; here such pixels are black (0).
+  negative and pow() of it is undefined in GLSL; here such pixels are black (0), and
+  the light direction is computed in floats as BRDF Explorer's is, so the shadow line
+  (N.L = 0) has the same sign; the image is written with GL's 8-bit rounding.
 - 3D lobe: V over the upper hemisphere, the surface point V * b.
 """
 from __future__ import annotations
@@ -146,7 +148,26 @@ def cartesian_curve(program, theta_in=45.0, phi_in=45.0, phi_v=None, params=None
 
 
 def sphere_light(theta_in=45.0, phi_in=45.0, double_theta=True) -> np.ndarray:
-    return incident_direction(theta_in * (2.0 if double_theta else 1.0), phi_in)
+    """The lit sphere's light direction as BRDF Explorer computes it: in C++ floats
+    (LitSphereWidget: theta in radians as a float, doubled, sin/cos rounded to float).
+    This decides the shadow line: at theta 2 x 45 deg, cos is -4.4e-8 in float, not
+    6e-17, so a pixel whose N.L is 0 in exact arithmetic gets N.L < 0 and is drawn
+    black, as BRDF Explorer draws it."""
+    f = np.float32
+    t = f(np.radians(theta_in))
+    if double_theta:
+        t = f(t * f(2.0))
+    p = f(np.radians(phi_in))
+    st, ct = f(np.sin(np.float64(t))), f(np.cos(np.float64(t)))
+    sp, cp = f(np.sin(np.float64(p))), f(np.cos(np.float64(p)))
+    return np.array([st * cp, st * sp, ct], dtype=np.float32).astype(np.float64)
+
+
+def to_8bit(image) -> np.ndarray:
+    """GL's conversion of a [0, 1] colour to an 8-bit framebuffer: round(x * 255)
+    (BRDF Explorer's grey 0.25 background is 64, a full 1.0 is 255)."""
+    return np.round(np.clip(np.asarray(image, dtype=np.float64), 0.0, 1.0) * 255.0
+                    ).astype(np.uint8)
 
 
 def sphere_geometry(size: int = 256):

@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 
 from .. import outputs  # noqa: E402
 from ..errors import BrdfxError  # noqa: E402
-from . import framing  # noqa: E402
+from . import framing, geometry  # noqa: E402
 
 MARK = f"brdfx ({outputs.GENERATOR})"
 FORMATS = (".png", ".svg", ".pdf")
@@ -224,33 +224,46 @@ def cartesian_axes(ax, series, theta_in: float, ylabel: str = "b",
 
 
 def sphere_axes(ax, image, title: str | None = None) -> None:
-    ax.imshow(image, interpolation="nearest")
+    ax.imshow(geometry.to_8bit(image), interpolation="nearest")
     ax.set_xticks([])
     ax.set_yticks([])
     if title:
         ax.set_title(title, fontsize=8)
 
 
+def sphere_bands(size: int, footer_lines: int) -> tuple[int, int]:
+    """(top, bottom) pixel heights of the caption bands around a sphere image: the
+    name above, footer_lines of footer below, none under 128 pixels."""
+    if size < 128:
+        return 0, 0
+    line = min(10.0, size / 32.0) * SPHERE_DPI / 72.0 * 1.3
+    return int(np.ceil(line + 6)), int(np.ceil(line * footer_lines + 6))
+
+
 def sphere_figure(images, labels, footer_text: str):
-    """One panel per image at exactly one image pixel per output pixel (PNG: width
-    k * size, height size); the file name at the top and footer_text at the bottom of
-    each panel, drawn on the grey background in a font that scales with the size and
-    shrinks until the text fits the panel (left out where it cannot fit at 5 points,
-    and below 128 pixels; the caller prints it too)."""
+    """One panel per image at exactly one image pixel per output pixel, with the file
+    name in a band above and footer_text in a band below, on BRDF Explorer's grey, so
+    no text covers the sphere (PNG: k * size wide, size plus the bands high; no bands
+    below 128 pixels, where the caller's printed line says it). The font scales with
+    the size and shrinks until the text fits the panel (left out where it cannot fit
+    at 5 points)."""
     size = images[0].shape[0]
     k = len(images)
-    fig = plt.figure(figsize=(k * size / SPHERE_DPI, size / SPHERE_DPI), dpi=SPHERE_DPI)
-    box = dict(facecolor=(0.25, 0.25, 0.25), edgecolor="none", alpha=0.75, pad=1.5)
+    top, bottom = sphere_bands(size, footer_text.count("\n") + 1)
+    H = size + top + bottom
+    grey = (geometry.SPHERE_BACKGROUND,) * 3
+    fig = plt.figure(figsize=(k * size / SPHERE_DPI, H / SPHERE_DPI), dpi=SPHERE_DPI,
+                     facecolor=grey)
     for i, (img, label) in enumerate(zip(images, labels)):
-        ax = fig.add_axes([i / k, 0.0, 1.0 / k, 1.0])
-        ax.imshow(img, interpolation="nearest", aspect="auto")
+        ax = fig.add_axes([i / k, bottom / H, 1.0 / k, size / H])
+        ax.imshow(geometry.to_8bit(img), interpolation="nearest", aspect="auto")
         ax.set_axis_off()
-        if size < 128:
+        if not top:
             continue
-        for y, va, text, color in ((0.995, "top", label, "white"),
-                                   (0.005, "bottom", footer_text, "0.9")):
-            t = ax.text(0.5, y, text, transform=ax.transAxes, ha="center", va=va,
-                        fontsize=min(10.0, size / 32.0), color=color, bbox=box)
+        for y, va, text, color in ((1 - 3 / H, "top", label, "white"),
+                                   (3 / H, "bottom", footer_text, "0.9")):
+            t = fig.text((i + 0.5) / k, y, text, ha="center", va=va,
+                         fontsize=min(10.0, size / 32.0), color=color)
             fit_text(fig, t, size * 0.98)
     return fig
 
