@@ -87,3 +87,16 @@ def test_title_names_n():
     c = polar(False, "blinn_phong")
     assert "n=100" in c.fig.axes[0].get_title()
     plots.plt.close(c.fig)
+
+
+def test_lobe3d_large_with_its_guides_named():
+    item = compose.Item(BRDFS / "blinn_phong.brdf", load_file(BRDFS / "blinn_phong.brdf"),
+                        open_program(BRDFS / "blinn_phong.brdf", "numpy"), {})
+    c = compose.lobe3d([item], compose.Options())
+    boxes = dict((t, b) for t, b in text_boxes(c.fig))
+    assert {"L", "R", "N"} <= set(boxes)
+    W, H = c.fig.bbox.width, c.fig.bbox.height
+    assert W >= 900                                   # was 700 pixels wide
+    drawn = c.fig.axes[0].get_tightbbox(c.fig.canvas.get_renderer())
+    assert drawn.width > 0.7 * W                      # the box fills the figure
+    plots.plt.close(c.fig)

@@ -273,7 +273,7 @@ def lobe3d(items, opts: Options) -> Composed:
         surfaces.append(dict(points=pts, theta_v=np.degrees(tt),
                              label=label_of(item, items), color=plots.color(k)))
     fig = plots.new_figure(9.0, 7.0)
-    ax = fig.add_axes([0.0, 0.02, 1.0, 0.88], projection="3d")
+    ax = fig.add_axes([0.0, 0.05, 1.0, 0.86], projection="3d")
     frame = plots.lobe3d_axes(ax, surfaces, L, "3D lobe: " + options_text(opts, items),
                               view=opts.view, vmax=opts.vmax)
     return Composed(fig, _frame_lines(frame))

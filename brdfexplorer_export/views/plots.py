@@ -314,10 +314,13 @@ def lobe3d_axes(ax, surfaces, L, caption: str | None = None, view: str = "bx",
                               linewidth=0.5, rstride=3, cstride=4, label=s.get("label"))
     L = np.asarray(L, dtype=np.float64)
     guide = framing.LOBE3D_GUIDE if view == "bx" else half
-    for d, col in ((L, "#4a8a99"), (L * [-1, -1, 1], "#995a99"), ((0, 0, 1), "#4d8a4d")):
+    for name, d in (("L", L), ("R", L * [-1, -1, 1]), ("N", (0, 0, 1))):
         d = np.asarray(d, dtype=np.float64)
         t = min([guide] + [half / abs(x) for x in d if abs(x) > 1e-12])  # stay in the box
-        ax.plot([0, d[0] * t], [0, d[1] * t], [0, d[2] * t], color=col, lw=2)
+        ax.plot([0, d[0] * t], [0, d[1] * t], [0, d[2] * t], color=LABEL_COLORS[name],
+                lw=2)
+        ax.text(d[0] * t * 1.06, d[1] * t * 1.06, d[2] * t * 1.06, name, fontsize=11,
+                fontweight="bold", color=LABEL_COLORS[name], ha="center", va="bottom")
     a = np.linspace(0, 2 * np.pi, 61)
     if half >= 1.0:
         ax.plot(np.cos(a), np.sin(a), np.zeros_like(a), color=(0.8, 0.8, 0), lw=1)
@@ -327,7 +330,7 @@ def lobe3d_axes(ax, surfaces, L, caption: str | None = None, view: str = "bx",
     ax.set_xlim(-half, half)
     ax.set_ylim(-half, half)
     ax.set_zlim(0, half)
-    ax.set_box_aspect((2, 2, 1))
+    ax.set_box_aspect((2, 2, 1), zoom=1.15)
     ax.view_init(elev=25, azim=-60)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
