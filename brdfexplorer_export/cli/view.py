@@ -21,8 +21,9 @@ def add_commands(sub) -> None:
                        "(also theta_in, phi_in, channel, log, ndotl, exposure, gamma, "
                        "size).")
     p.add_argument("files", nargs="+", metavar="FILE", help="analytic .brdf file(s)")
-    p.add_argument("--html", default="view.html", metavar="OUT.html",
-                   help="the page to write (default: ./view.html)")
+    p.add_argument("-o", "--output", "--html", dest="html", default="view.html",
+                   metavar="OUT.html",
+                   help="the page to write (default: ./view.html; --html is the same)")
     p.add_argument("--open", action="store_true",
                    help="open the page in the default browser (file:// URL)")
     p.add_argument("--force", action="store_true",

@@ -8,10 +8,12 @@
   const COLORS = DATA.colors;
   const RESERVED = new Set(["file", "view", "theta_in", "phi_in", "channel", "log",
     "ndotl", "exposure", "gamma", "size", "dump", "lose"]);
-  const VIEWS = ["all", "polar", "sphere", "lobe", "overlay"];
+  const VIEWS = ["all", "polar", "cartesian", "sphere", "lobe", "overlay"];
+  const TITLES = { polar: "polar plot", cartesian: "cartesian plot (theta_V)",
+    sphere: "lit sphere", lobe: "3D lobe (drag to turn)" };
   const hash = new URLSearchParams(location.hash.slice(1));
   const DUMP = hash.get("dump") === "1";
-  const VIEW = VIEWS.includes(hash.get("view")) ? hash.get("view") : "all";
+  let VIEW = VIEWS.includes(hash.get("view")) ? hash.get("view") : "all";
   const SIZE = Math.max(8, Math.min(1024, parseInt(hash.get("size") || "256", 10) || 256));
   const pageStatus = document.getElementById("brdfx-status");
   const main = document.getElementById("brdfx-main");
@@ -34,25 +36,34 @@
     return [Math.sin(t) * Math.cos(p), Math.sin(t) * Math.sin(p), Math.cos(t)];
   }
 
+  const own = (o, k) => Object.prototype.hasOwnProperty.call(o, k);
+
   // ---------------------------------------------------------------- state
+  // A file's values are keyed by parameter name in an object without a prototype:
+  // no name (__proto__, constructor, toString ...) can reach Object.prototype.
   const files = DATA.files.map((d, i) => ({
-    d, i, color: COLORS[i % COLORS.length], values: {}, program: null, uniforms: null,
-    status: "pending", theta: 45, phi: 45, channel: "lum", log: false, ndotl: false,
-    exposure: 0, gamma: 2.2, sphereNdotl: true, doubleTheta: true, overlay: i < 4,
-    polar: null, lobe: null, yaw: deg(-60), pitch: deg(25), queued: false,
+    d, i, color: COLORS[i % COLORS.length], values: Object.create(null), program: null,
+    uniforms: null, status: "pending", theta: 45, phi: 45, channel: "lum", log: false,
+    ndotl: false, exposure: 0, gamma: 2.2, sphereNdotl: true, doubleTheta: true,
+    overlay: false, polar: null, lobe: null, yaw: deg(-60), pitch: deg(25), queued: false,
   }));
   const chosen = hash.get("file");
+  const byName = new Map(files.map(f => [f.d.name, f]));
+  // the file in focus: its panel's values go into the URL, its scale frames the overlay
+  let focus = byName.get(chosen) || files[0];
+  const ticked = new Set((hash.get("overlay") || "").split(",").filter(n => byName.has(n)));
   for (const f of files) {
     for (const p of f.d.params) f.values[p.name] = p.default;
     f.shown = chosen === null || f.d.name === chosen;
-    applyHash(f);
+    f.overlay = ticked.size ? ticked.has(f.d.name) : f === focus;
+    if (f === focus || chosen === null) applyHash(f);
   }
 
   function applyHash(f) {
     const th = parseFloat(hash.get("theta_in")), ph = parseFloat(hash.get("phi_in"));
     if (isFinite(th)) f.theta = Math.max(0, Math.min(90, th));
     if (isFinite(ph)) f.phi = ph;
-    if (GEO.masks[hash.get("channel")]) f.channel = hash.get("channel");
+    if (own(GEO.masks, hash.get("channel"))) f.channel = hash.get("channel");
     if (hash.has("log")) f.log = hash.get("log") === "1";
     if (hash.has("ndotl")) f.ndotl = hash.get("ndotl") === "1";
     const ex = parseFloat(hash.get("exposure")), ga = parseFloat(hash.get("gamma"));
@@ -126,7 +137,7 @@
       return "program did not link:\n" + (gl.getProgramInfoLog(prog) || "(no log)");
     }
     f.program = prog;
-    f.uniforms = {};
+    f.uniforms = Object.create(null);
     const n = gl.getProgramParameter(prog, gl.ACTIVE_UNIFORMS);
     for (let k = 0; k < n; k++) {
       const name = gl.getActiveUniform(prog, k).name;
@@ -218,8 +229,14 @@
     f.polar = { rgb, b, xy, looped: looped(out) };
   }
 
+  function sphereLight(f) {    // geometry.sphere_light: in floats, as BRDF Explorer
+    const r = Math.fround, t0 = r(deg(f.theta)), t = f.doubleTheta ? r(t0 * 2) : t0;
+    const p = r(deg(f.phi)), st = r(Math.sin(t));
+    return [r(st * r(Math.cos(p))), r(st * r(Math.sin(p))), r(Math.cos(t))];
+  }
+
   function computeSphere(f) {
-    const L = dir(deg(f.theta * (f.doubleTheta ? 2 : 1)), deg(f.phi));
+    const L = sphereLight(f);
     const out = run(f, SIZE, SIZE, {
       brdfx_mode: ["i", 1], brdfx_L: ["v", L], brdfx_size: ["f", SIZE],
       brdfx_margin: ["f", GEO.sphereMargin], brdfx_background: ["f", GEO.sphereBackground],
@@ -272,19 +289,28 @@
   // ---------------------------------------------------------------- drawing (2D)
   function finite(p) { return isFinite(p[0]) && isFinite(p[1]); }
 
-  function drawPolar(canvas, curves, theta) {   // plots.polar_axes
-    const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
-    let extent = 1, low = 0;
-    for (const c of curves) {     // the scale ignores V within 5 deg of grazing
-      for (const p of c.xy.slice(10, c.xy.length - 10)) {
-        if (!finite(p)) continue;
-        extent = Math.max(extent, Math.abs(p[0]), Math.abs(p[1]));
-        low = Math.min(low, p[1]);
-      }
+  // BRDF Explorer's guide colours (plots.BX_*)
+  const GUIDE = { N: "rgb(173,255,173)", L: "rgb(173,255,255)", R: "rgb(255,173,255)",
+    hemi: "rgb(226,226,173)", surface: "rgb(99,99,99)" };
+  const LABEL = { N: "#4d8a4d", L: "#3f8290", R: "#8f4f8f" };
+
+  // The fit rule (framing.robust_extent): max |value| over finite samples with
+  // theta_V <= 85 deg, at least 1 (the unit hemisphere), times 1.08.
+  function polarExtent(xy) {
+    let e = 0;
+    for (const p of xy.slice(10, xy.length - 10)) {
+      if (finite(p)) e = Math.max(e, Math.hypot(p[0], p[1]));
     }
-    const R = extent * 1.08, y0 = Math.min(-0.06 * R, low * 1.1);
-    const s = Math.min(W / (2 * R), H / (R - y0));
-    const X = x => W / 2 + x * s, Y = y => H - (y - y0) * s - (H - (R - y0) * s) / 2;
+    return e;
+  }
+
+  // curves: [{xy, color, theta}]; R: the frame's radius. Each curve's L and R guides
+  // come from its own incident theta; one set is drawn where they agree.
+  function drawPolar(canvas, curves, R) {   // plots.polar_axes
+    const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
+    const y0 = -0.06 * R;
+    const s = Math.min(W / (2 * R), (H - 4) / (R - y0));
+    const X = x => W / 2 + x * s, Y = y => H - 2 - (y - y0) * s - (H - 4 - (R - y0) * s) / 2;
     ctx.clearRect(0, 0, W, H);
     const line = (pts, color, width) => {
       ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
@@ -298,25 +324,96 @@
       }
       ctx.stroke();
     };
-    const t = deg(theta);
-    line([[-R, 0], [R, 0]], "#000", 1.2);
-    line([[0, 0], [0, R]], "rgb(138,217,138)", 2);
-    line([[0, 0], [-R * Math.sin(t), R * Math.cos(t)]], "rgb(121,204,217)", 2);
-    line([[0, 0], [R * Math.sin(t), R * Math.cos(t)]], "rgb(217,121,217)", 2);
+    line([[-R, 0], [R, 0]], GUIDE.surface, 2);
+    line([[0, 0], [0, R]], GUIDE.N, 2);
+    const thetas = [...new Set(curves.map(c => c.theta))];
+    if (!thetas.length) thetas.push(45);
+    for (const c of thetas.length > 1 ? curves : [{ theta: thetas[0] }]) {
+      const t = deg(c.theta);
+      line([[0, 0], [-R * Math.sin(t), R * Math.cos(t)]], c.color || GUIDE.L, thetas.length > 1 ? 1 : 2);
+      line([[0, 0], [R * Math.sin(t), R * Math.cos(t)]], c.color || GUIDE.R, thetas.length > 1 ? 1 : 2);
+    }
     const arc = [];
     for (let k = 0; k <= 180; k++) arc.push([Math.cos(deg(k)), Math.sin(deg(k))]);
-    line(arc, "rgb(203,203,173)", 1);
+    line(arc, GUIDE.hemi, 2);
     ctx.save();
     ctx.beginPath(); ctx.rect(0, 0, W, H); ctx.clip();
     // earlier curves wider underneath, so that identical curves stay visible
-    curves.forEach((c, k) => line(c.xy, c.color, 1.6 + 1.4 * (curves.length - 1 - k)));
+    curves.forEach((c, k) => line(c.xy, c.color, 2 + 1.4 * (curves.length - 1 - k)));
+    // a non-finite sample is a gap, marked by a cross on the unit circle
+    ctx.strokeStyle = "#c00"; ctx.lineWidth = 1.5;
+    for (const c of curves) {
+      c.xy.forEach((p, k) => {
+        if (finite(p)) return;
+        const a = k * Math.PI / 360, x = X(Math.cos(a)), y = Y(Math.sin(a));
+        ctx.beginPath(); ctx.moveTo(x - 3, y - 3); ctx.lineTo(x + 3, y + 3);
+        ctx.moveTo(x - 3, y + 3); ctx.lineTo(x + 3, y - 3); ctx.stroke();
+      });
+    }
     ctx.restore();
-    ctx.fillStyle = "#4a8a99"; ctx.font = "11px sans-serif";
-    ctx.fillText("L", X(-R * Math.sin(t) * 0.97) - 10, Y(R * Math.cos(t) * 0.97));
-    ctx.fillStyle = "#995a99";
-    ctx.fillText("R", X(R * Math.sin(t) * 0.97) + 3, Y(R * Math.cos(t) * 0.97));
-    ctx.fillStyle = "#888";
-    ctx.fillText("scale " + num(R), 4, 12);
+    // labels below-left of L's tip, below-right of R's, right of N's: off the guides
+    const t = deg(thetas[0]);
+    ctx.font = "bold 12px sans-serif";
+    ctx.fillStyle = LABEL.L; ctx.textAlign = "right"; ctx.textBaseline = "top";
+    ctx.fillText("L", X(-0.9 * R * Math.sin(t)) - 4, Y(0.9 * R * Math.cos(t)) + 2);
+    ctx.fillStyle = LABEL.R; ctx.textAlign = "left";
+    ctx.fillText("R", X(0.9 * R * Math.sin(t)) + 4, Y(0.9 * R * Math.cos(t)) + 2);
+    ctx.fillStyle = LABEL.N;
+    ctx.fillText("N", X(0) + 4, Y(0.95 * R));
+    ctx.textAlign = "start"; ctx.textBaseline = "alphabetic";
+  }
+
+  // value against theta_V (+ = mirror side), from the polar samples (plots.cartesian_axes)
+  function drawCartesian(canvas, f) {
+    const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
+    const b = f.polar.b, n = b.length;
+    let top = 0, low = 0;
+    for (let k = 10; k < n - 10; k++) {
+      if (isFinite(b[k])) { top = Math.max(top, b[k]); low = Math.min(low, b[k]); }
+    }
+    top = (top || 1) * 1.08; low = Math.min(-0.03 * top, low * 1.08);
+    const X = tv => 30 + (tv + 90) / 180 * (W - 40), Y = v => 8 + (top - v) / (top - low) * (H - 28);
+    ctx.clearRect(0, 0, W, H);
+    ctx.strokeStyle = "#999"; ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(X(-90), Y(0)); ctx.lineTo(X(90), Y(0)); ctx.stroke();
+    ctx.strokeStyle = GUIDE.R; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(X(f.theta), Y(low)); ctx.lineTo(X(f.theta), Y(top)); ctx.stroke();
+    ctx.strokeStyle = GUIDE.L;
+    ctx.beginPath(); ctx.moveTo(X(-f.theta), Y(low)); ctx.lineTo(X(-f.theta), Y(top)); ctx.stroke();
+    ctx.strokeStyle = f.color; ctx.lineWidth = 2; ctx.beginPath();
+    let pen = false;
+    for (let k = 0; k < n; k++) {     // sample k: y = k/2 - 90 deg, theta_V = -y
+      if (!isFinite(b[k])) { pen = false; continue; }
+      const x = X(90 - k / 2), y = Y(Math.max(low, Math.min(top, b[k])));
+      if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+      pen = true;
+    }
+    ctx.stroke();
+    ctx.fillStyle = "#555"; ctx.font = "11px sans-serif";
+    ctx.textAlign = "center";
+    for (const tv of [-90, -45, 0, 45, 90]) ctx.fillText(String(tv), X(tv), H - 6);
+    ctx.textAlign = "left";
+    ctx.fillText(num(+top.toPrecision(3)), 2, 14);
+    ctx.textAlign = "start";
+  }
+
+  // "NaN at theta_V = -90 .. -30 deg (121 of 361)" for the non-finite polar samples
+  function nonfiniteWords(f) {
+    const b = f.polar.b, runs = [];
+    let count = 0;
+    for (let k = 0; k < b.length; k++) {
+      if (isFinite(b[k])) continue;
+      count++;
+      const tv = 90 - k / 2;
+      if (runs.length && runs[runs.length - 1][2] === k - 1) {
+        runs[runs.length - 1][1] = tv; runs[runs.length - 1][2] = k;
+      } else runs.push([tv, tv, k]);
+    }
+    if (!count) return "";
+    const kinds = [...new Set(b.filter(v => !isFinite(v)).map(String))].join("/");
+    return kinds + " at theta_V = " + runs.slice(0, 3).map(r => r[0] === r[1] ? num(r[0]) :
+      num(r[0]) + " .. " + num(r[1])).join(", ") + (runs.length > 3 ? ", ..." : "") +
+      " deg (" + count + " of " + b.length + " samples; + = mirror side)";
   }
 
   function drawLobe(f) {    // plots.lobe3d_axes, as a wireframe with a turnable view
@@ -329,6 +426,9 @@
       if (isFinite(r)) extent = Math.max(extent, r);
     }
     const Rm = extent * 1.1;
+    f.dom.figs.lobe.querySelector(".words").textContent = "scale: the guides are " +
+      num(+Rm.toPrecision(4)) + " long = 1.1 \u00D7 its largest value with theta_V " +
+      "\u2264 85\u00B0 (the surface is cut there)";
     const cy = Math.cos(f.yaw), sy = Math.sin(f.yaw), cp = Math.cos(f.pitch), sp = Math.sin(f.pitch);
     const scale = Math.min(W, H) / (1.7 * Rm);
     const proj = p => {
@@ -353,23 +453,74 @@
       seg(pts[i * np + j], pts[(i + 1) * np + j], f.color, 0.7);
     }
     ctx.globalAlpha = 1;
-    seg([0, 0, 0], [L[0] * Rm, L[1] * Rm, L[2] * Rm], "#4a8a99", 2);
-    seg([0, 0, 0], [-L[0] * Rm, -L[1] * Rm, L[2] * Rm], "#995a99", 2);
-    seg([0, 0, 0], [0, 0, Rm], "#4d8a4d", 2);
+    ctx.font = "bold 12px sans-serif";
+    for (const [name, d] of [["L", [L[0], L[1], L[2]]], ["R", [-L[0], -L[1], L[2]]],
+      ["N", [0, 0, 1]]]) {
+      seg([0, 0, 0], [d[0] * Rm, d[1] * Rm, d[2] * Rm], LABEL[name], 2);
+      const q = proj([d[0] * Rm * 1.08, d[1] * Rm * 1.08, d[2] * Rm * 1.08]);
+      ctx.fillStyle = LABEL[name];
+      ctx.fillText(name, q[0] + 3, q[1]);
+    }
   }
 
+  // The overlay: the ticked files' polar plots at the scale of the file in focus.
   function drawOverlay() {
-    const shown = files.filter(f => f.shown && f.overlay && f.polar && f.status === "ok");
+    const shown = files.filter(f => f.overlay && f.polar && f.status === "ok");
     const canvas = overlayPanel.querySelector("canvas");
-    const theta = shown.length ? shown[0].theta : 45;
-    drawPolar(canvas, shown.map(f => ({ xy: f.polar.xy, color: f.color })), theta);
+    const base = focus.polar && focus.status === "ok" ? focus : shown[0];
+    const e = base ? polarExtent(base.polar.xy) : 0;
+    const R = Math.max(1, e) * 1.08;
+    drawPolar(canvas, shown.map(f => ({ xy: f.polar.xy, color: f.color, theta: f.theta })), R);
+    const words = overlayPanel.querySelector(".scale");
+    words.textContent = base ? "scale: the frame's radius is " + num(+R.toPrecision(4)) +
+      " = 1.08 \u00D7 " + (e > 1 ? "the largest value of " + base.d.name +
+      " (the file in focus) with theta_V \u2264 85\u00B0" : "the unit hemisphere (" +
+      base.d.name + ", in focus, stays inside it)") + "; every ticked file is drawn " +
+      "to this scale and cut at the frame" : "tick files below to overlay them";
+    overlayPanel.setAttribute("data-overlaid", shown.map(f => f.d.name).join(","));
+  }
+
+  // a tick in or out of the overlay: the focus stays, the URL follows
+  function tickChanged(f) {
+    writeHash();
+    if (f.overlay && !f.polar) queue(f); else drawOverlay();
+  }
+
+  function buildOverlayLegend() {
     const legend = overlayPanel.querySelector(".legend");
-    legend.textContent = "";
-    for (const f of shown) {
-      const item = el("span", {}, "\u25A0 " + f.d.name);
-      item.style.color = f.color;
-      legend.appendChild(item);
+    for (const f of files) {
+      const lab = check(f, legend, f.d.name, () => f.overlay, v => {
+        f.overlay = v; f.dom_overlay.checked = v;
+      }, tickChanged);
+      lab.style.color = f.color;
+      lab.setAttribute("data-file", f.d.name);
+      lab.classList.add("tick");
+      f.dom.tick = lab.querySelector("input");
     }
+  }
+
+  // The URL fragment follows the controls: a link reproduces the view.
+  function writeHash() {
+    const h = new URLSearchParams();
+    if (chosen !== null || files.length > 1) h.set("file", focus.d.name);
+    if (VIEW !== "all") h.set("view", VIEW);
+    h.set("theta_in", num(focus.theta));
+    h.set("phi_in", num(focus.phi));
+    if (focus.channel !== "lum") h.set("channel", focus.channel);
+    if (focus.log) h.set("log", "1");
+    if (focus.ndotl) h.set("ndotl", "1");
+    if (focus.exposure !== 0) h.set("exposure", num(focus.exposure));
+    if (focus.gamma !== 2.2) h.set("gamma", num(focus.gamma));
+    for (const p of focus.d.params) {
+      if (RESERVED.has(p.name)) continue;
+      const v = focus.values[p.name];
+      h.set(p.name, p.kind === "color" ? v.map(num).join(",") :
+        p.kind === "bool" ? (v ? "1" : "0") : num(v));
+    }
+    const over = files.filter(f => f.overlay).map(f => f.d.name);
+    if (!(over.length === 1 && over[0] === focus.d.name)) h.set("overlay", over.join(","));
+    for (const k of ["dump", "size"]) if (hash.has(k)) h.set(k, hash.get(k));
+    history.replaceState(null, "", "#" + h.toString());
   }
 
   // ---------------------------------------------------------------- a file's panel
@@ -382,6 +533,17 @@
     f.dom.log.classList.remove("hidden");
   }
 
+  // a control of f moved: f comes into focus, the URL follows, f is drawn again
+  function moved(f) {
+    if (focus !== f) { focus = f; markFocus(); }
+    writeHash();
+    queue(f);
+  }
+
+  function markFocus() {
+    for (const g of files) if (g.dom) g.dom.root.classList.toggle("focus", g === focus);
+  }
+
   function slider(f, grid, label, lo, hi, get, set) {
     grid.appendChild(el("label", { title: label }, label));
     const range = el("input", { type: "range", min: "0", max: "1000", step: "1" });
@@ -392,11 +554,11 @@
       box.value = num(v);
     };
     range.addEventListener("input", () => {   // BRDF Explorer: MIN + k/1000 (MAX - MIN)
-      set(lo + (parseInt(range.value, 10) / 1000) * (hi - lo)); show(); queue(f);
+      set(lo + (parseInt(range.value, 10) / 1000) * (hi - lo)); show(); moved(f);
     });
     box.addEventListener("change", () => {
       const v = parseFloat(box.value);
-      if (isFinite(v)) { set(v); queue(f); }
+      if (isFinite(v)) { set(v); moved(f); }
       show();
     });
     show();
@@ -404,10 +566,10 @@
     grid.appendChild(box);
   }
 
-  function check(f, parent, label, get, set) {
+  function check(f, parent, label, get, set, after) {
     const box = el("input", { type: "checkbox" });
     box.checked = get();
-    box.addEventListener("change", () => { set(box.checked); queue(f); });
+    box.addEventListener("change", () => { set(box.checked); (after || moved)(f); });
     const lab = el("label", {});
     lab.appendChild(box);
     lab.appendChild(document.createTextNode(" " + label));
@@ -422,7 +584,12 @@
     const sw = el("span", { class: "swatch" });
     sw.style.background = f.color;
     h2.appendChild(sw);
-    h2.appendChild(el("span", {}, f.d.name));
+    h2.appendChild(el("span", { class: "name" }, f.d.name));
+    const fb = el("button", { type: "button", class: "focus-button",
+      title: "put this file in focus: the overlay takes its scale, the URL its values" },
+    "focus");
+    fb.addEventListener("click", () => { focus = f; markFocus(); writeHash(); drawOverlay(); });
+    h2.appendChild(fb);
     const status = el("span", { class: "status" }, "compiling");
     h2.appendChild(status);
     root.appendChild(h2);
@@ -435,13 +602,20 @@
       root.appendChild(det);
     }
     const views = el("div", { class: "views" });
-    const polar = el("canvas", { class: "polar", width: "250", height: "165" });
+    const polar = el("canvas", { class: "polar" });
+    const cartesian = el("canvas", { class: "cartesian" });
     const sphere = el("canvas", { class: "sphere", width: String(SIZE), height: String(SIZE) });
-    sphere.style.width = sphere.style.height = "165px";
-    const lobe = el("canvas", { class: "lobe", width: "185", height: "165" });
-    for (const [name, c] of [["polar", polar], ["sphere", sphere], ["lobe", lobe]]) {
-      if (VIEW !== "all" && VIEW !== name) c.classList.add("hidden");
-      views.appendChild(c);
+    const lobe = el("canvas", { class: "lobe" });
+    const figs = {};
+    for (const [name, c] of [["polar", polar], ["cartesian", cartesian], ["sphere", sphere],
+      ["lobe", lobe]]) {
+      const fig = el("figure", { class: "view", "data-view": name });
+      fig.appendChild(el("figcaption", {}, TITLES[name]));
+      fig.appendChild(c);
+      const words = el("div", { class: "words" });
+      fig.appendChild(words);
+      views.appendChild(fig);
+      figs[name] = fig;
     }
     root.appendChild(views);
     const grid = el("div", { class: "controls" });
@@ -465,7 +639,7 @@
           const v = [1, 3, 5].map(k => parseInt(pick.value.slice(k, k + 2), 16) / 255);
           f.values[p.name] = v;
           text.textContent = v.map(num).join(", ");
-          queue(f);
+          moved(f);
         });
         grid.appendChild(pick);
         grid.appendChild(text);
@@ -476,13 +650,16 @@
     const chan = el("select");
     for (const c of Object.keys(GEO.masks)) chan.appendChild(el("option", { value: c }, c));
     chan.value = f.channel;
-    chan.addEventListener("change", () => { f.channel = chan.value; queue(f); });
+    chan.addEventListener("change", () => { f.channel = chan.value; moved(f); });
     const cl = el("label", {}, "plot ");
     cl.appendChild(chan);
     opts.appendChild(cl);
     check(f, opts, "log", () => f.log, v => { f.log = v; });
     check(f, opts, "\u00D7N\u00B7L", () => f.ndotl, v => { f.ndotl = v; });
-    check(f, opts, "overlay", () => f.overlay, v => { f.overlay = v; });
+    const ov = check(f, opts, "overlay", () => f.overlay, v => {
+      f.overlay = v; if (f.dom.tick) f.dom.tick.checked = v;
+    }, tickChanged).querySelector("input");
+    f.dom_overlay = ov;
     check(f, opts, "sphere \u00D7N\u00B7L", () => f.sphereNdotl, v => { f.sphereNdotl = v; });
     check(f, opts, "double theta", () => f.doubleTheta, v => { f.doubleTheta = v; });
     root.appendChild(opts);
@@ -490,7 +667,7 @@
     slider(f, grid2, "exposure", -10, 10, () => f.exposure, v => { f.exposure = v; });
     slider(f, grid2, "gamma", 0.1, 5, () => f.gamma, v => { f.gamma = Math.max(v, 1e-3); });
     root.appendChild(grid2);
-    if (VIEW !== "all") grid2.classList.toggle("hidden", VIEW !== "sphere");
+    f.dom_grid2 = grid2;
     let drag = null;
     lobe.addEventListener("pointerdown", e => { drag = [e.clientX, e.clientY]; lobe.setPointerCapture(e.pointerId); });
     lobe.addEventListener("pointerup", () => { drag = null; });
@@ -501,7 +678,7 @@
       drag = [e.clientX, e.clientY];
       drawLobe(f);
     });
-    f.dom = { root, status, log, polar, sphere, lobe };
+    f.dom = { root, status, log, polar, cartesian, sphere, lobe, figs };
     if (!f.shown) root.classList.add("hidden");
     main.appendChild(root);
   }
@@ -532,7 +709,7 @@
         "(GLSL loops must end); the printed loops stop there");
       return;
     }
-    drawPolar(f.dom.polar, [{ xy: f.polar.xy, color: f.color }], f.theta);
+    drawOwn(f);
     computeSphere(f);
     computeLobe(f);
     drawLobe(f);
@@ -546,8 +723,11 @@
         f.polar.rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
     }
     f.status = "ok";
-    f.dom.status.textContent = "ok";
+    const nan = nonfiniteWords(f);
+    f.dom.status.textContent = nan ? "ok; " + nan : "ok";
+    f.dom.status.classList.toggle("nonfinite", !!nan);
     f.dom.root.setAttribute("data-status", "ok");
+    f.dom.root.setAttribute("data-nonfinite", nan);
   }
 
   function step() {
@@ -571,6 +751,46 @@
     else report();
   }
 
+  // a file's own views, each at its own scale
+  function drawOwn(f) {
+    const e = polarExtent(f.polar.xy), R = Math.max(1, e) * 1.08;
+    drawPolar(f.dom.polar, [{ xy: f.polar.xy, color: f.color, theta: f.theta }], R);
+    f.dom.figs.polar.querySelector(".words").textContent = "scale " +
+      num(+R.toPrecision(4)) + " = 1.08 \u00D7 " + (e > 1 ? "its largest value with " +
+      "theta_V \u2264 85\u00B0" : "the unit hemisphere");
+    drawCartesian(f.dom.cartesian, f);
+    f.dom.figs.cartesian.querySelector(".words").textContent =
+      "x: theta_V in degrees (+ = mirror side), plane phi_V = phi_in";
+  }
+
+  // Views sized to the window; a switch of view needs no reload.
+  function layout() {
+    const single = VIEW !== "all" && VIEW !== "overlay";
+    const wide = Math.max(320, Math.min(window.innerWidth - 24, single ? 1600 : 760));
+    document.documentElement.style.setProperty("--panel", wide + "px");
+    const w = single ? wide - 20 : Math.floor((wide - 34) / 2);
+    const tall = Math.max(160, window.innerHeight - 220);
+    for (const f of files) {
+      for (const [name, fig] of Object.entries(f.dom.figs)) {
+        fig.classList.toggle("hidden", !(VIEW === "all" || VIEW === name));
+      }
+      const h = single ? Math.min(Math.round(w * 0.58), tall) : Math.round(w * 0.6);
+      for (const c of [f.dom.polar, f.dom.cartesian, f.dom.lobe]) {
+        c.width = w; c.height = c === f.dom.lobe && single ? Math.min(w, tall) : h;
+      }
+      const side = single ? Math.min(w, tall) : w;
+      f.dom.sphere.style.width = f.dom.sphere.style.height = side + "px";
+      f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere");
+      f.dom.root.classList.toggle("hidden", !f.shown || VIEW === "overlay");
+      if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); }
+    }
+    overlayPanel.classList.toggle("hidden", !(VIEW === "all" || VIEW === "overlay"));
+    const oc = overlayPanel.querySelector("canvas");
+    oc.width = VIEW === "overlay" ? wide - 20 : Math.min(470, wide - 20);
+    oc.height = Math.round(oc.width * 0.6);
+    drawOverlay();
+  }
+
   function report() {
     const shown = files.filter(f => f.shown);
     const ok = shown.filter(f => f.status === "ok").length;
@@ -581,15 +801,22 @@
 
   // ---------------------------------------------------------------- start
   for (const f of files) build(f);
-  if (!(VIEW === "all" || VIEW === "overlay")) overlayPanel.classList.add("hidden");
-  if (VIEW === "overlay") for (const f of files) f.dom.root.classList.add("hidden");
+  buildOverlayLegend();
+  markFocus();
+  const viewSelect = document.getElementById("brdfx-view");
+  for (const v of VIEWS) viewSelect.appendChild(el("option", { value: v }, v));
+  viewSelect.value = VIEW;
+  viewSelect.addEventListener("change", () => { VIEW = viewSelect.value; layout(); writeHash(); });
+  layout();
+  window.addEventListener("resize", layout);
+  // a fragment typed or pasted by the user (not the ones writeHash writes) reloads
   window.addEventListener("hashchange", () => location.reload());
   const err = initGL();
   if (err) {
     for (const f of files) if (f.shown) fail(f, err);
     report();
   } else {
-    for (const f of files) if (f.shown) queue(f);
+    for (const f of files) if (f.shown || f.overlay) queue(f);
     if (!pending.length) report();
   }
 })();
