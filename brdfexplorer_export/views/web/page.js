@@ -546,7 +546,8 @@
 
   function slider(f, grid, label, lo, hi, get, set) {
     grid.appendChild(el("label", { title: label }, label));
-    const range = el("input", { type: "range", min: "0", max: "1000", step: "1" });
+    const range = el("input", { type: "range", min: "0", max: "1000", step: "1",
+      "data-param": label });
     const box = el("input", { type: "text" });
     const show = () => {
       const v = get();
@@ -728,6 +729,8 @@
     f.dom.status.classList.toggle("nonfinite", !!nan);
     f.dom.root.setAttribute("data-status", "ok");
     f.dom.root.setAttribute("data-nonfinite", nan);
+    f.draws = (f.draws || 0) + 1;
+    f.dom.root.setAttribute("data-draws", String(f.draws));
   }
 
   function step() {
