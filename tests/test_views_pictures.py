@@ -10,8 +10,8 @@ from brdfexplorer_export import outputs
 from brdfexplorer_export.backends import open_program
 from brdfexplorer_export.cli import main
 from brdfexplorer_export.views import figures, geometry, plots
-from viewhelpers import (BRDFS, overlapping, png_size,
-                         text_boxes)
+from viewhelpers import (BRDFS, line_points, lines_through, overlapping, pixels,
+                         png_size, text_boxes)
 
 
 def sphere_rows(size, lines=2):
@@ -178,9 +178,11 @@ def test_figure8_fixed_gain_and_noise_floor(drawn):
         fig, caption = drawn[name]
         levels = int(re.search(r"max pixel difference (\d+)/255", caption).group(1))
         diff_ax = [a for a in fig.axes if "|difference|" in a.get_title()][0]
-        assert f"x {figures.DIFF_GAIN}" in diff_ax.get_title()
-        shown = np.asarray(diff_ax.get_images()[0].get_array())
-        assert np.isclose(shown.max(), min(1.0, levels * figures.DIFF_GAIN / 255.0))
+        if levels:
+            assert f"x {figures.DIFF_GAIN}" in diff_ax.get_title()
+        shown = np.asarray(diff_ax.get_images()[0].get_array()) / 255.0   # 8-bit, as GL
+        assert np.isclose(shown.max(), min(1.0, levels * figures.DIFF_GAIN / 255.0),
+                          atol=0.5 / 255)
     assert "0/255" in drawn["figure8_octave_power_in_brdf_explorer"][1]
 
 
@@ -196,3 +198,84 @@ def test_figures_help_lists_2_to_8(capsys):
     text = " ".join(capsys.readouterr().out.split())
     assert all(f" {k}:" in text for k in range(2, 9)), text
     assert len(figures.NAMES) == 7          # and every one of them is written
+
+
+# ---------------------------------------------------------------- generic checks
+
+
+def test_no_two_series_share_colour_and_style(drawn):
+    from matplotlib.colors import to_rgba
+    for name, (fig, _) in drawn.items():
+        for ax in fig.axes:
+            seen = {}
+            for ln in ax.get_lines():
+                if ln.get_label().startswith("_"):
+                    continue
+                key = (to_rgba(ln.get_color()), ln.get_linestyle())
+                assert key not in seen, (name, ln.get_label(), seen.get(key))
+                seen[key] = ln.get_label()
+
+
+def test_texts_apart_in_every_figure(drawn):
+    for name, (fig, _) in drawn.items():
+        assert not overlapping(text_boxes(fig)), name
+
+
+def test_guide_labels_off_their_lines_and_the_legend(drawn):
+    for name in ("figure4_cubic_artifact", "figure6_gg_in_brdf_explorer",
+                 "figure8_octave_power_in_brdf_explorer"):
+        fig, _ = drawn[name]
+        ax = [a for a in fig.axes if any(t.get_text() == "L" for t in a.texts)][0]
+        guides = {ln: p for ln, p in line_points(ax).items()
+                  if ln.get_label().startswith("_")}
+        boxes = dict(text_boxes(fig, [t for t in ax.texts if t.get_text() in "NLR"]))
+        legend = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
+        for t, b in boxes.items():
+            assert not lines_through(b, guides, pad=1.0), (name, t)
+            assert not b.overlaps(legend), (name, t)
+
+
+def _changed_by(fig, artist) -> int:
+    """Pixels that artist changes in fig: a series that lies hidden under others
+    changes none."""
+    with_it = pixels(fig)
+    artist.set_visible(False)
+    without = pixels(fig)
+    artist.set_visible(True)
+    return int(np.any(with_it != without, axis=-1).sum())
+
+
+def test_every_series_visible_where_curves_coincide(drawn):
+    fig, _ = drawn["figure8_octave_power_in_brdf_explorer"]
+    ax = fig.axes[0]
+    for ln in ax.get_lines():
+        if not ln.get_label().startswith("_"):
+            assert _changed_by(fig, ln) > 300, ln.get_label()    # octave_power too
+    fig, _ = drawn["figure5_f_and_g_n25"]
+    gg = [ln for ln in fig.axes[0].get_lines() if ln.get_label().startswith("gg")][0]
+    assert _changed_by(fig, gg) > 2000
+
+
+def test_a_panel_all_below_one_level_says_so(drawn):
+    for name in ("figure6_gg_in_brdf_explorer", "figure8_octave_power_in_brdf_explorer"):
+        fig, caption = drawn[name]
+        levels = int(re.search(r"max pixel difference (\d+)/255", caption).group(1))
+        diff_ax = [a for a in fig.axes if "|difference|" in a.get_title()][0]
+        said = "below 1/255 everywhere" in diff_ax.get_title()
+        assert said == (levels == 0), (name, diff_ax.get_title())
+
+
+def test_figure_explorer_panels_fill_their_image(drawn):
+    for name in ("figure6_gg_in_brdf_explorer", "figure8_octave_power_in_brdf_explorer"):
+        img = pixels(drawn[name][0])
+        blank_rows = np.all(img >= 250, axis=(1, 2)).mean()
+        assert blank_rows < 0.2, (name, blank_rows)
+
+
+def test_figure2_says_why_f_returns_at_90(drawn):
+    fig, _ = drawn["figure2_cubic_n25"]
+    ax = fig.axes[0]
+    back = [a for a in ax.texts if "falls back" in a.get_text()]
+    assert len(back) == 1 and back[0].xy[0] > 85
+    box = text_boxes(fig, back)[0][1]
+    assert box.x1 <= ax.get_window_extent().x1          # inside the plot, not cut

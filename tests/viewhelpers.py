@@ -15,9 +15,8 @@ def text_boxes(fig, texts=None):
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     if texts is None:
-        texts = [t for t in fig.findobj(lambda a: hasattr(a, "get_text")
-                                        and hasattr(a, "get_window_extent"))
-                 if t.get_visible() and t.get_text().strip()]
+        from matplotlib.text import Text      # not a legend's TextArea around its Text
+        texts = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     return [(getattr(t, "get_text", lambda: type(t).__name__)(), t.get_window_extent(renderer))
             for t in texts]
 

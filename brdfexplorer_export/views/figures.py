@@ -74,6 +74,12 @@ def figure2(src, path, force):
                 xy=(x_top, FIG2_TOP), xytext=(x_top - 30, 1.36), fontsize=8,
                 annotation_clip=False, arrowprops=dict(arrowstyle="->", lw=0.8))
     ax.text(70, 0.55, "attenuation zone", fontsize=8, color="0.35", ha="center")
+    # the red line at x = 90 deg is f coming back from off scale to f(c = 0) = 0
+    back = float(X_DEG[tail][len(X_DEG[tail]) - 1 - int(np.argmax(f32[tail][::-1] > FIG2_TOP))])
+    ax.annotate(f"f falls back from off scale\nto {f32[-1]:.2g} at x = 90 deg",
+                xy=(back + 0.3, 0.75), xytext=(back - 25, 0.75), fontsize=8,
+                color=plots.color(0), va="center",
+                arrowprops=dict(arrowstyle="->", lw=0.8, color=plots.color(0)))
     _axes_lobe(ax, "Figure 2: the cubic approximation of cos^n x for n = 25")
     ax.legend(fontsize=8, loc="upper right", bbox_to_anchor=(1.0, 0.8))
     caption = (f"Figure 2 (n = 25): epicenter x <= t = {t:.2f} deg, max relative error "
@@ -200,8 +206,10 @@ def figure5(src, path, force):
     ax.plot(X_DEG[~epi], f32[~epi], color=plots.color(0), lw=0.8, ls="--")
     ax.plot(X_DEG[~epi], g32[~epi], color=plots.color(1), lw=1.6, label="g = c / (a - b c), tail")
     ax.plot(X_DEG[epi], g32[epi], color=plots.color(1), lw=0.8, ls="--")
-    ax.plot(X_DEG, gg32, color=plots.color(2), lw=0.9, ls=(0, (1, 2)),
-            label="gg: paper_combined.brdf")
+    # gg is f in the epicenter and g in the tail: drawn as a wide band under them,
+    # or it would vanish beneath the two curves it is made of
+    ax.plot(X_DEG, gg32, color=plots.color(2), lw=7, alpha=0.35, zorder=1.5,
+            solid_capstyle="butt", label="gg: paper_combined.brdf (wide band: f, then g)")
     ax.axvline(t, color="0.4", lw=0.8, ls=":")
     ax.axhline(0, color="black", lw=0.6)
     ax.set_ylim(-0.1, 1.02)
@@ -228,24 +236,30 @@ def _explorer_panel(src, path, force, stem, what):
     stems = (stem, "blinn_phong")
     params = {"n": N_FIG}
     series, curves = _polar_series(src, stems, params)
-    fig = plots.new_figure(11, 4.6)
-    ax = fig.add_axes([0.01, 0.16, 0.42, 0.74])
-    plots.polar_axes(ax, series, THETA_IN, "polar plot: n = 25, theta_in = phi_in = 45, "
-                     "file defaults (divide_by_NdotL on)", note=False)
+    # the exact lobe wide and pale underneath, the file on top: where they agree
+    # (octave_power) both stay visible
+    exact = dict(series[1], color="#9ecae1", width=6.0,
+                 label="blinn_phong.brdf (exact; wide, underneath)")
+    fig = plots.new_figure(11, 3.5)
+    ax = fig.add_axes([0.005, 0.27, 0.43, 0.66])
+    plots.polar_axes(ax, [exact, series[0]], THETA_IN, "polar plot: n = 25, theta_in = "
+                     "phi_in = 45, file defaults (divide_by_NdotL on)", note=False)
     images = []
     for i, stem in enumerate(stems):
         bf, prog = src.file(stem)
         img, _, inside = geometry.sphere_image(prog, THETA_IN, 45.0, params, size=200)
         images.append(img)
-        a = fig.add_axes([0.44 + 0.185 * i, 0.2, 0.18, 0.66])
+        a = fig.add_axes([0.445 + 0.185 * i, 0.12, 0.175, 0.72])
         plots.sphere_axes(a, img, f"{stem}.brdf")
-    levels = np.abs(np.round(images[0] * 255) - np.round(images[1] * 255))
+    levels = np.abs(geometry.to_8bit(images[0]).astype(int)
+                    - geometry.to_8bit(images[1]).astype(int))
     d8 = levels.max()
-    a = fig.add_axes([0.44 + 0.185 * 2, 0.2, 0.18, 0.66])
-    plots.sphere_axes(a, np.clip(levels * DIFF_GAIN / 255.0, 0, 1),
-                      f"8-bit |difference| x {DIFF_GAIN}\n(white: >= {-(-255 // DIFF_GAIN)} "
-                      "levels of 255)")
-    fig.text(0.72, 0.88, "lit sphere (BRDF Explorer defaults: double theta, * N.L, "
+    a = fig.add_axes([0.445 + 0.185 * 2, 0.12, 0.175, 0.72])
+    title = (f"8-bit |difference| x {DIFF_GAIN}\n(white: >= {-(-255 // DIFF_GAIN)} "
+             "levels of 255)" if d8 else
+             "8-bit |difference|: 0 at every pixel\n(below 1/255 everywhere)")
+    plots.sphere_axes(a, np.clip(levels * DIFF_GAIN / 255.0, 0, 1), title)
+    fig.text(0.72, 0.93, "lit sphere (BRDF Explorer defaults: double theta, * N.L, "
              "gamma 2.2)", ha="center", fontsize=8)
     db = np.max(np.abs(curves[0].b - curves[1].b))
     peak = float(np.max(curves[1].b))
@@ -257,6 +271,7 @@ def _explorer_panel(src, path, force, stem, what):
     return caption
 
 
+LINE_STYLES = ("-", "--", "-.", ":")   # a 2nd, 3rd ... cycle of the colours: no two alike
 FIG7_N = np.unique(np.round(np.geomspace(1.0, 256.0, 40), 2))
 
 
@@ -281,8 +296,8 @@ def figure7(src, path, force):
     ax1 = fig.add_axes([0.1, 0.57, 0.62, 0.36])
     ax2 = fig.add_axes([0.1, 0.12, 0.62, 0.36])
     for i, (name, rel, ab) in enumerate(rows):
-        kw = dict(color=plots.color(i), lw=2.2 if name == "octave_power" else 1.2,
-                  label=f"{name}.brdf")
+        kw = dict(color=plots.color(i), ls=LINE_STYLES[i // len(plots.COLORS)],
+                  lw=2.2 if name == "octave_power" else 1.2, label=f"{name}.brdf")
         ax1.semilogy(FIG7_N, np.maximum(rel, 1e-9), **kw)
         ax2.semilogy(FIG7_N, np.maximum(ab, 1e-9), **kw)
     ax1.axhline(2e-4, color="0.4", ls=":", lw=1, label="threshold 0.02 % (relative)")
