@@ -17,6 +17,15 @@ def text_boxes(fig, texts=None):
     if texts is None:
         from matplotlib.text import Text      # not a legend's TextArea around its Text
         texts = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+        # tick labels outside an axis's view interval exist but are not drawn
+        ticks, drawn = set(), set()
+        for ax in fig.axes:
+            for axis in ax._axis_map.values():
+                for tk in axis.get_major_ticks() + axis.get_minor_ticks():
+                    ticks |= {tk.label1, tk.label2}
+                for tk in axis._update_ticks():
+                    drawn |= {tk.label1, tk.label2}
+        texts = [t for t in texts if t not in ticks or t in drawn]
     return [(getattr(t, "get_text", lambda: type(t).__name__)(), t.get_window_extent(renderer))
             for t in texts]
 
