@@ -106,3 +106,48 @@ def test_recommendation_is_the_cheapest_usable():
     text = "\n".join(lines)
     assert "use fast_ok" in text and "0.67 x pow" in text
     assert "use lit_ok" in text
+
+
+def _spread():
+    """Points apart enough that each label can sit nearest its own marker."""
+    return [entry("exact_pow", 3.0, 1e-6), entry("cheap_bad", 0.3, 0.2),
+            entry("fast_ok", 2.0, 1e-3), entry("faster_worse", 1.0, 5e-3),
+            entry("slow_better", 5.0, 1e-7), entry("dominated", 4.0, 1e-5),
+            entry("closed_form", 1.5, 2.5e-3), entry("literal", 1.4, 1e-3)]
+
+
+def test_labels_name_their_own_marker_and_stay_off_the_frontier():
+    from viewhelpers import line_points, lines_through
+    fig, panels = charts.pareto_figure(_spread(), [charts.Target(
+        "llvmpipe", "ns", lambda e: e["cost_ns"])])
+    for p in panels:
+        ax = p.labels[0].axes
+        centers = [ax.transData.transform(q) for q in p.points]
+        frontier = {ln: pts for ln, pts in line_points(ax).items()
+                    if ln.get_label().startswith("Pareto")}
+        assert frontier
+        for i, (_, box) in enumerate(text_boxes(fig, p.labels)):
+            d = [charts._box_distance(box, c) for c in centers]
+            assert min(range(len(d)), key=d.__getitem__) == i, p.names[i]
+            assert not lines_through(box, frontier), p.names[i]
+        assert all(t.get_fontsize() >= 8 for t in p.labels)          # readable
+    assert fig._suptitle.get_fontsize() >= 12
+    charts._plt().close(fig)
+
+
+def test_heatmap_says_its_scale_is_clipped_and_names_rows_honestly():
+    cells = []
+    for v in ("m/table:1-1000", "m/literal:n=100"):
+        for p in ("float32", "float64"):
+            for n in (1.0, 10.0, 256.0):
+                cells.append({"variant": v, "n": n, "precision": p, "status": "ok",
+                              "lobe_max_abs": 1e5 if n == 256.0 else 1e-3})
+    fig, axes = charts.stability_figure(cells)
+    rows = [t.get_text() for t in axes[0].get_yticklabels()]
+    assert "m/literal (baked at each n)" in rows and not any("n=100" in r for r in rows)
+    cbar = fig.axes[-1]
+    assert "clipped" in cbar.get_ylabel() and "clipped" in fig._suptitle.get_text()
+    # the suptitle clears the panel titles by a line
+    boxes = dict(text_boxes(fig, [fig._suptitle, axes[0].title]))
+    assert boxes[fig._suptitle.get_text()].y0 - boxes[axes[0].title.get_text()].y1 > 8
+    charts._plt().close(fig)

@@ -3,6 +3,7 @@ and the paper's monomial cubic against the stable form in float32 (matplotlib, A
 from __future__ import annotations
 
 import math
+import re
 import textwrap
 from dataclasses import dataclass
 from typing import Callable
@@ -124,7 +125,7 @@ def pareto_figure(entries: list[dict], targets: list[Target], *,
             pts, names, left_out = panel_points(entries, target, lo, hi, metric, floor)
             panels.append(_draw_panel(ax, target, label, lo, hi, pts, names, left_out,
                                       usable, floor, metric))
-    fig.suptitle(title or "error against cost", fontsize=10, y=1 - 0.25 / height)
+    fig.suptitle(title or "error against cost", fontsize=14, y=1 - 0.25 / height)
     return fig, panels
 
 
@@ -132,12 +133,13 @@ def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, 
     from matplotlib.ticker import NullFormatter
     ns = ", ".join(f"{n:g}" for n in SCORE_N if lo <= n <= hi)
     ax.set_title(f"{target.name}: {label}\nworst over n = {ns} (the same n for every "
-                 "variant)", fontsize=9)
+                 "variant)", fontsize=11)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_xlabel(target.unit, fontsize=8)
-    ax.set_ylabel(f"worst {metric}, float32 as compiled", fontsize=8)
+    ax.set_xlabel(target.unit, fontsize=10)
+    ax.set_ylabel(f"worst {metric}, float32 as compiled", fontsize=10)
+    ax.tick_params(labelsize=9)
     ax.grid(True, which="both", alpha=0.25)
     ax.axhspan(usable, ERROR_CEIL * 10, color="0.94", zorder=0)
     ax.axhline(usable, color="0.5", ls="--", lw=0.8,
@@ -160,18 +162,19 @@ def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, 
             fy.append(fy[-1])
         fx.append(x)
         fy.append(y)
-    ax.plot(fx, fy, color="C3", lw=1.2, zorder=2, label="Pareto frontier among usable")
+    frontier_line, = ax.plot(fx, fy, color="C3", lw=1.2, zorder=2,
+                             label="Pareto frontier among usable")
     xs = [p[0] for p in pts]
     ax.set_xlim(min(xs) / 1.6, max(xs) * 2.2)
     ax.set_ylim(ERROR_FLOOR / 3, ERROR_CEIL * 30)
-    legend = ax.legend(loc="lower right", fontsize=7)
+    legend = ax.legend(loc="lower right", fontsize=9)
     if left_out:
         words = textwrap.fill("not in this panel (no cost, or not scored at every n of the "
                               "class): " + ", ".join(left_out), 120)
-        ax.text(0.0, -0.09, words, transform=ax.transAxes, fontsize=6, color="0.4",
+        ax.text(0.0, -0.09, words, transform=ax.transAxes, fontsize=8, color="0.4",
                 va="top")
     order = sorted(range(len(pts)), key=lambda i: (i not in on, pts[i][1] > usable))
-    texts = place_labels(ax, pts, names, order, avoid=[legend],
+    texts = place_labels(ax, pts, names, order, avoid=[legend], lines=[frontier_line],
                          colors=["C3" if i in on else ("0.15" if pts[i][1] <= usable
                                                        else "0.45")
                                  for i in range(len(pts))])
@@ -180,39 +183,72 @@ def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, 
                  left_out, texts)
 
 
-def place_labels(ax, pts, names, order, colors, fontsize=6.5, avoid=()):
+def _box_distance(box, p) -> float:
+    """Display-space distance from point p to a box (0 inside)."""
+    dx = max(box.x0 - p[0], 0.0, p[0] - box.x1)
+    dy = max(box.y0 - p[1], 0.0, p[1] - box.y1)
+    return math.hypot(dx, dy)
+
+
+def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()):
     """Each point's name next to it, in the first of a ring of positions (growing
-    distance, 16 directions) whose text box overlaps no other label, no marker and
-    stays in the axes; a thin leader line joins a far label to its point."""
+    distance, 16 directions) whose text box overlaps no other label, no marker and no
+    drawn line of `lines` (the frontier: a red label on the red line is unreadable),
+    stays in the axes, and is nearer its own marker than any other (so it names the
+    right point); where no position meets all of that, the first one that meets all
+    but the nearness. A thin leader line joins a far label to its point."""
     from matplotlib.transforms import Bbox, offset_copy
     fig = ax.figure
     renderer = fig.canvas.get_renderer()
     to_px = ax.transData.transform
-    marks = [Bbox.from_bounds(*(to_px(p) - 4), 8, 8) for p in pts]
+    centers = [to_px(p) for p in pts]
+    marks = [Bbox.from_bounds(*(c - 4), 8, 8) for c in centers]
     inside = ax.get_window_extent(renderer)
     placed = [a.get_window_extent(renderer) for a in avoid]
+    path = []
+    for ln in lines:                       # the lines as points every 2 pixels
+        xy = to_px(np.column_stack(ln.get_data()).astype(float))
+        for u, v in zip(xy[:-1], xy[1:]):
+            k = max(2, int(np.hypot(*(v - u)) / 2) + 1)
+            path.append(u + np.linspace(0, 1, k)[:, None] * (v - u))
+    path = np.concatenate(path) if path else np.zeros((0, 2))
     texts = [None] * len(pts)
     for i in order:
-        px = to_px(pts[i])
-        text = None
+        px = centers[i]
+        text = ax.text(*pts[i], names[i], fontsize=fontsize, color=colors[i], zorder=4)
+        best = None
         for radius in (5, 11, 18, 27, 38, 52, 70, 92, 120):
             for k in range(16):
                 ang = 2 * math.pi * k / 16
                 dx, dy = radius * math.cos(ang), radius * math.sin(ang)
-                if text is None:
-                    text = ax.text(*pts[i], names[i], fontsize=fontsize, color=colors[i],
-                                   zorder=4)
-                text.set_transform(offset_copy(ax.transData, fig, dx, dy, units="points"))
-                text.set_ha("left" if dx > 1 else "right" if dx < -1 else "center")
-                text.set_va("bottom" if dy > 1 else "top" if dy < -1 else "center")
+                spot = (offset_copy(ax.transData, fig, dx, dy, units="points"),
+                        "left" if dx > 1 else "right" if dx < -1 else "center",
+                        "bottom" if dy > 1 else "top" if dy < -1 else "center", radius)
+                text.set_transform(spot[0])
+                text.set_ha(spot[1])
+                text.set_va(spot[2])
                 box = text.get_window_extent(renderer)
-                if (inside.contains(box.x0, box.y0) and inside.contains(box.x1, box.y1)
+                if not (inside.contains(box.x0, box.y0) and inside.contains(box.x1, box.y1)
                         and not any(box.overlaps(b) for b in placed)
-                        and not any(box.overlaps(m) for m in marks)):
+                        and not any(box.overlaps(m) for m in marks)
+                        and not (len(path) and np.any(
+                            (path[:, 0] > box.x0) & (path[:, 0] < box.x1)
+                            & (path[:, 1] > box.y0) & (path[:, 1] < box.y1)))):
+                    continue
+                own = _box_distance(box, px)
+                if all(own < _box_distance(box, c) for j, c in enumerate(centers)
+                       if j != i):
+                    best = spot
                     break
+                best = best or spot
             else:
                 continue
             break
+        if best is not None:
+            text.set_transform(best[0])
+            text.set_ha(best[1])
+            text.set_va(best[2])
+            radius = best[3]
         placed.append(text.get_window_extent(renderer))
         texts[i] = text
         if radius > 11:
@@ -237,6 +273,13 @@ FLAG_WORDS = ("N NaN/inf", "- negative", "M not monotonic", "C clamped", "R refu
               "F failed", ". not run")
 
 
+def row_label(variant: str) -> str:
+    """A row's name as the figure shows it: a literal variant is baked anew at each
+    column's n (analysis/stability.cell), so its id's 'literal:n=100' would misname
+    the row; it reads 'literal (baked at each n)'."""
+    return re.sub(r"literal:n=[-+0-9.eE]+", "literal (baked at each n)", variant)
+
+
 def stability_figure(cells: list[dict], *, metric: str = "lobe_max_abs"):
     """(figure, axes): one heat map panel per precision, colour = log10 metric."""
     from ..analysis.stability import SLIDER, STABILITY_N, _ncol, flags
@@ -246,7 +289,7 @@ def stability_figure(cells: list[dict], *, metric: str = "lobe_max_abs"):
     for c in cells:
         if c["variant"] not in rows:
             rows.append(c["variant"])
-    fig, axes = plt.subplots(1, 2, figsize=(17, 0.34 * len(rows) + 3.0), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(17, 0.34 * len(rows) + 3.6), sharey=True)
     sliders = {c.get("slider_values") for c in cells if c.get("n") == SLIDER} - {None}
     count = f"{max(sliders)} " if sliders else ""
     for ax, precision in zip(axes, ("float32", "float64")):
@@ -262,20 +305,25 @@ def stability_figure(cells: list[dict], *, metric: str = "lobe_max_abs"):
             for j, n in enumerate(cols):
                 f = flags(by.get((r, n), {}))
                 if f:
-                    ax.text(j, i, f, ha="center", va="center", fontsize=7,
-                            color="white" if np.isnan(img[i, j]) or img[i, j] < -2
-                            else "black")
+                    # black on the grey of an empty cell and on viridis' light end,
+                    # white on its dark end
+                    ax.text(j, i, f, ha="center", va="center", fontsize=8,
+                            fontweight="bold", color="black" if np.isnan(img[i, j])
+                            or img[i, j] >= -2 else "white")
         ax.set_xticks(range(len(cols)), [_ncol(n) for n in cols], fontsize=8)
-        ax.set_yticks(range(len(rows)), rows, fontsize=7)
+        ax.set_yticks(range(len(rows)), [row_label(r) for r in rows], fontsize=8)
         ax.set_xlabel("n (the lobe exponent)", fontsize=9)
         ax.set_title(f"{precision}" + (" (as compiled on the GL device)"
                                        if precision == "float32" else ""), fontsize=10)
         ax.set_facecolor("0.85")
-    fig.subplots_adjust(left=0.16, right=0.9, top=1 - 0.6 / fig.get_figheight(),
-                        bottom=1.5 / fig.get_figheight(), wspace=0.05)
-    fig.colorbar(im, ax=axes, shrink=0.8, label=f"log10 {metric}")
-    fig.suptitle(f"stability: log10 {metric} over the lobe per variant and n",
-                 fontsize=11)
+    h = fig.get_figheight()
+    fig.subplots_adjust(left=0.16, right=0.9, top=1 - 1.05 / h, bottom=1.5 / h,
+                        wspace=0.05)
+    fig.colorbar(im, ax=axes, shrink=0.8, extend="both",
+                 label=f"log10 {metric}, clipped to -9 .. 4: below 1e-9 drawn as -9, "
+                       "1e4 and above (and inf/NaN) as 4")
+    fig.suptitle(f"stability: log10 {metric} over the lobe per variant and n "
+                 "(colour scale clipped at 1e-9 and 1e4)", fontsize=11, y=1 - 0.2 / h)
     fig.text(0.16, 0.25 / fig.get_figheight(),
              "cell marks: " + ", ".join(FLAG_WORDS) + ".   Column \"slider\": the worst "
              f"over {count}fractional n that a BRDF Explorer slider from 1 to 1000 gives "
