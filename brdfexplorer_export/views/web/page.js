@@ -312,11 +312,14 @@
     const s = Math.min(W / (2 * R), (H - 4) / (R - y0));
     const X = x => W / 2 + x * s, Y = y => H - 2 - (y - y0) * s - (H - 4 - (R - y0) * s) / 2;
     ctx.clearRect(0, 0, W, H);
-    const line = (pts, color, width) => {
+    // a data sample beyond the frame ends the line there (framing.clip_polyline):
+    // no segment runs towards a far, often singular, grazing value
+    const inFrame = p => Math.abs(p[0]) <= R && p[1] <= R && p[1] >= y0;
+    const line = (pts, color, width, clip) => {
       ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
       let pen = false;
       for (const p of pts) {
-        if (!finite(p)) { pen = false; continue; }
+        if (!finite(p) || (clip && !inFrame(p))) { pen = false; continue; }
         const x = X(Math.max(-1e4 * R, Math.min(1e4 * R, p[0])));
         const y = Y(Math.max(-1e4 * R, Math.min(1e4 * R, p[1])));
         if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
@@ -339,7 +342,7 @@
     ctx.save();
     ctx.beginPath(); ctx.rect(0, 0, W, H); ctx.clip();
     // earlier curves wider underneath, so that identical curves stay visible
-    curves.forEach((c, k) => line(c.xy, c.color, 2 + 1.4 * (curves.length - 1 - k)));
+    curves.forEach((c, k) => line(c.xy, c.color, 2 + 1.4 * (curves.length - 1 - k), true));
     // a non-finite sample is a gap, marked by a cross on the unit circle
     ctx.strokeStyle = "#c00"; ctx.lineWidth = 1.5;
     for (const c of curves) {
