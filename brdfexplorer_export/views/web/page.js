@@ -786,6 +786,7 @@
       }
       const side = single ? Math.min(w, tall) : w;
       f.dom.sphere.style.width = f.dom.sphere.style.height = side + "px";
+      for (const fig of Object.values(f.dom.figs)) fig.style.width = (w + 2) + "px";
       f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere");
       f.dom.root.classList.toggle("hidden", !f.shown || VIEW === "overlay");
       if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); }
