@@ -127,7 +127,22 @@ def test_every_file_drawn_and_names_whole(page):
     assert all(title == t for t, _, title in labels)     # and a tooltip with the name
     titles = p.eval_on_selector_all("section.file[data-file='phong.brdf'] figcaption",
                                     "cs => cs.map(c => c.textContent)")
-    assert titles[:2] == ["polar plot", "cartesian plot (theta_V)"] and len(titles) == 4
+    assert titles == ["polar plot", "cartesian plot (theta_V)", "lit sphere",
+                      "3D lobe (drag to turn)", "albedo (against theta_L)"]
+
+
+def test_albedo_view_agrees_with_brdfx_check(page):
+    """The page's directional albedo (theta_L = 0 .. 85 deg) against `brdfx check`'s
+    quadrature over the evaluator (analysis/checks.albedo, the same rule)."""
+    from brdfexplorer_export.analysis import checks
+    p, paths, _ = page
+    got = np.array([float(x) for x in json.loads(
+        section(p, "phong.brdf").get_attribute("data-albedo"))])
+    rho, _ = checks.albedo(program.load(paths[1]), {}, res=(48, 32))   # the page's grid
+    want = rho @ np.array(geometry.LUMINANCE)
+    assert got.shape == want.shape == (18,)
+    assert np.max(np.abs(got - want)) <= 1e-3 * np.max(want) + 1e-6, (got, want)
+    assert want.min() > 0.01 and np.ptp(want) > 1e-3     # not zero, not flat
 
 
 def test_slider_changes_the_polar_values_as_the_evaluator_says(page):

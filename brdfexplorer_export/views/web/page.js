@@ -8,9 +8,10 @@
   const COLORS = DATA.colors;
   const RESERVED = new Set(["file", "view", "theta_in", "phi_in", "channel", "log",
     "ndotl", "exposure", "gamma", "size", "dump", "lose"]);
-  const VIEWS = ["all", "polar", "cartesian", "sphere", "lobe", "overlay"];
+  const VIEWS = ["all", "polar", "cartesian", "sphere", "lobe", "albedo", "overlay"];
   const TITLES = { polar: "polar plot", cartesian: "cartesian plot (theta_V)",
-    sphere: "lit sphere", lobe: "3D lobe (drag to turn)" };
+    sphere: "lit sphere", lobe: "3D lobe (drag to turn)",
+    albedo: "albedo (against theta_L)" };
   const hash = new URLSearchParams(location.hash.slice(1));
   const DUMP = hash.get("dump") === "1";
   let VIEW = VIEWS.includes(hash.get("view")) ? hash.get("view") : "all";
@@ -284,6 +285,77 @@
       return [v[0] * b, v[1] * b, v[2] * b];
     });
     f.lobe = { pts, nt, np, L, looped: looped(out) };
+  }
+
+  // Directional albedo rho(L) = integral of BRDF * cos theta_V over V, at theta_L =
+  // 0, 5 .. 85 deg (phi = phi_in): analysis/checks.albedo's quadrature, centred on the
+  // mirror direction (alpha = pi u^2, midpoints in u and beta), at 48 x 32 (check: 96 x 64).
+  const ALBEDO = { thetas: Array.from({ length: 18 }, (_, k) => 5 * k), na: 48, nb: 32 };
+  function rotationTo(z) {          // columns x, y, z: a frame around z
+    const h = Math.abs(z[0]) < 0.9 ? [1, 0, 0] : [0, 1, 0];
+    const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+      a[0] * b[1] - a[1] * b[0]];
+    let x = cross(h, z);
+    const n = Math.hypot(x[0], x[1], x[2]);
+    x = x.map(v => v / n);
+    return [x, cross(z, x), z];
+  }
+  function computeAlbedo(f) {
+    const { na, nb } = ALBEDO, m = GEO.masks[f.channel], rho = [];
+    const dirs = new Float32Array(na * nb * 4), cosv = new Float64Array(na * nb),
+      w = new Float64Array(na * nb);
+    let cut = false;
+    for (const th of ALBEDO.thetas) {
+      const L = dir(deg(th), deg(f.phi)), [ex, ey, ez] = rotationTo([-L[0], -L[1], L[2]]);
+      for (let i = 0; i < na; i++) {
+        const u = (i + 0.5) / na, a = Math.PI * u * u, da = 2 * Math.PI * u / na;
+        for (let j = 0; j < nb; j++) {
+          const b = (j + 0.5) * 2 * Math.PI / nb, q = dir(a, b), k = i * nb + j;
+          const V = [0, 1, 2].map(c => q[0] * ex[c] + q[1] * ey[c] + q[2] * ez[c]);
+          dirs.set(V, 4 * k);
+          cosv[k] = V[2];
+          w[k] = Math.sin(a) * da * (2 * Math.PI / nb);
+        }
+      }
+      const out = run(f, nb, na, { brdfx_mode: ["i", 0], brdfx_L: ["v", L] }, dirs);
+      cut = cut || looped(out);
+      let sum = 0;
+      for (let k = 0; k < na * nb; k++) {
+        if (cosv[k] <= 0) continue;
+        const v = out[4 * k] * m[0] + out[4 * k + 1] * m[1] + out[4 * k + 2] * m[2];
+        sum += v * cosv[k] * w[k];
+      }
+      rho.push(sum);
+    }
+    f.albedo = { rho, looped: cut };
+  }
+
+  function drawAlbedo(canvas, f) {
+    const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
+    const rho = f.albedo.rho, th = ALBEDO.thetas;
+    const top = Math.max(1, ...rho.filter(isFinite)) * 1.08;
+    const X = t => 30 + t / 90 * (W - 40), Y = v => 8 + (top - v) / top * (H - 28);
+    ctx.clearRect(0, 0, W, H);
+    ctx.strokeStyle = "#bbb"; ctx.lineWidth = 1; ctx.setLineDash([4, 3]);
+    ctx.beginPath(); ctx.moveTo(X(0), Y(1)); ctx.lineTo(X(90), Y(1)); ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.strokeStyle = "#999";
+    ctx.beginPath(); ctx.moveTo(X(0), Y(0)); ctx.lineTo(X(90), Y(0)); ctx.stroke();
+    ctx.strokeStyle = f.color; ctx.lineWidth = 2; ctx.beginPath();
+    let pen = false;
+    th.forEach((t, k) => {
+      if (!isFinite(rho[k])) { pen = false; return; }
+      const x = X(t), y = Y(Math.min(top, rho[k]));
+      if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+      pen = true;
+    });
+    ctx.stroke();
+    ctx.fillStyle = "#555"; ctx.font = "11px sans-serif"; ctx.textAlign = "center";
+    for (const t of [0, 30, 60, 90]) ctx.fillText(String(t), X(t), H - 6);
+    ctx.textAlign = "left";
+    ctx.fillText("1", 4, Y(1) + 4);
+    ctx.fillText(num(+top.toPrecision(3)), 4, 14);
+    ctx.textAlign = "start";
   }
 
   // ---------------------------------------------------------------- drawing (2D)
@@ -611,8 +683,9 @@
     const sphere = el("canvas", { class: "sphere", width: String(SIZE), height: String(SIZE) });
     const lobe = el("canvas", { class: "lobe" });
     const figs = {};
+    const albedo = el("canvas", { class: "albedo" });
     for (const [name, c] of [["polar", polar], ["cartesian", cartesian], ["sphere", sphere],
-      ["lobe", lobe]]) {
+      ["lobe", lobe], ["albedo", albedo]]) {
       const fig = el("figure", { class: "view", "data-view": name });
       fig.appendChild(el("figcaption", {}, TITLES[name]));
       fig.appendChild(c);
@@ -682,7 +755,7 @@
       drag = [e.clientX, e.clientY];
       drawLobe(f);
     });
-    f.dom = { root, status, log, polar, cartesian, sphere, lobe, figs };
+    f.dom = { root, status, log, polar, cartesian, sphere, lobe, albedo, figs };
     if (!f.shown) root.classList.add("hidden");
     main.appendChild(root);
   }
@@ -717,12 +790,16 @@
     computeSphere(f);
     computeLobe(f);
     drawLobe(f);
-    if (f.sphereLooped || f.lobe.looped) {
+    computeAlbedo(f);
+    drawAlbedoOf(f);
+    if (f.sphereLooped || f.lobe.looped || f.albedo.looped) {
       fail(f, "a loop did not finish within " + f.d.loopCap + " iterations on the " +
         "sphere or the 3D lobe (GLSL loops must end)");
       return;
     }
     if (DUMP) {
+      f.dom.root.setAttribute("data-albedo", JSON.stringify(
+        f.albedo.rho.map(x => isFinite(x) ? x : String(x))));
       f.dom.root.setAttribute("data-polar", JSON.stringify(
         f.polar.rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
     }
@@ -757,6 +834,13 @@
     else report();
   }
 
+  function drawAlbedoOf(f) {
+    drawAlbedo(f.dom.albedo, f);
+    f.dom.figs.albedo.querySelector(".words").textContent = "x: theta_L in degrees; " +
+      "the integral of the plotted value \u00D7 cos theta_V over V (dashed: 1, " +
+      "energy kept)";
+  }
+
   // a file's own views, each at its own scale
   function drawOwn(f) {
     const e = polarExtent(f.polar.xy), R = Math.max(1, e) * 1.08;
@@ -781,7 +865,7 @@
         fig.classList.toggle("hidden", !(VIEW === "all" || VIEW === name));
       }
       const h = single ? Math.min(Math.round(w * 0.58), tall) : Math.round(w * 0.6);
-      for (const c of [f.dom.polar, f.dom.cartesian, f.dom.lobe]) {
+      for (const c of [f.dom.polar, f.dom.cartesian, f.dom.lobe, f.dom.albedo]) {
         c.width = w; c.height = c === f.dom.lobe && single ? Math.min(w, tall) : h;
       }
       const side = single ? Math.min(w, tall) : w;
@@ -789,7 +873,7 @@
       for (const fig of Object.values(f.dom.figs)) fig.style.width = (w + 2) + "px";
       f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere");
       f.dom.root.classList.toggle("hidden", !f.shown || VIEW === "overlay");
-      if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); }
+      if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); drawAlbedoOf(f); }
     }
     overlayPanel.classList.toggle("hidden", !(VIEW === "all" || VIEW === "overlay"));
     const oc = overlayPanel.querySelector("canvas");
