@@ -66,3 +66,11 @@ def test_cli_writes_and_keeps_a_users_file(tmp_path, capsys):
     assert not (tmp_path / "x.html").exists()
     err = capsys.readouterr().err
     assert "syntax_error.brdf:9:" in err and "not written by brdfx" in err
+
+
+def test_output_is_dash_o_and_html_stays_an_alias(tmp_path, capsys):
+    for flag in ("-o", "--output", "--html"):
+        out = tmp_path / f"v{flag.strip('-')}.html"
+        assert main(["view", BLINN, flag, str(out)]) == 0
+        assert outputs.written_by_brdfx(out)
+    capsys.readouterr()
