@@ -142,7 +142,12 @@ def test_heatmap_says_its_scale_is_clipped_and_names_rows_honestly():
             for n in (1.0, 10.0, 256.0):
                 cells.append({"variant": v, "n": n, "precision": p, "status": "ok",
                               "lobe_max_abs": 1e5 if n == 256.0 else 1e-3})
+            cells.append({"variant": v, "n": "slider", "precision": p,
+                          "status": "refused: literal coefficients have no slider n"})
     fig, axes = charts.stability_figure(cells)
+    from matplotlib.colors import to_rgb
+    marks = [t for t in axes[0].texts if t.get_text() == "R"]     # on the empty grey
+    assert marks and all(to_rgb(t.get_color()) == (0.0, 0.0, 0.0) for t in marks)
     rows = [t.get_text() for t in axes[0].get_yticklabels()]
     assert "m/literal (baked at each n)" in rows and not any("n=100" in r for r in rows)
     cbar = fig.axes[-1]

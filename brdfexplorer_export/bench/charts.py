@@ -320,12 +320,13 @@ def stability_figure(cells: list[dict], *, metric: str = "lobe_max_abs"):
     fig.subplots_adjust(left=0.16, right=0.9, top=1 - 1.05 / h, bottom=1.5 / h,
                         wspace=0.05)
     fig.colorbar(im, ax=axes, shrink=0.8, extend="both",
-                 label=f"log10 {metric}, clipped to -9 .. 4: below 1e-9 drawn as -9, "
-                       "1e4 and above (and inf/NaN) as 4")
+                 label=f"log10 {metric} (clipped to -9 .. 4)")
     fig.suptitle(f"stability: log10 {metric} over the lobe per variant and n "
                  "(colour scale clipped at 1e-9 and 1e4)", fontsize=11, y=1 - 0.2 / h)
     fig.text(0.16, 0.25 / fig.get_figheight(),
-             "cell marks: " + ", ".join(FLAG_WORDS) + ".   Column \"slider\": the worst "
+             "colours clipped: below 1e-9 drawn as -9, 1e4 and above (and inf/NaN) as 4 "
+             "(the arrows of the scale).   cell marks: " + ", ".join(FLAG_WORDS) +
+             ".   Column \"slider\": the worst "
              f"over {count}fractional n that a BRDF Explorer slider from 1 to 1000 gives "
              "(1000 steps of 0.999: n = 1.999, 2.998, ...), where a table interpolates; "
              "literal coefficients have no slider (R).", fontsize=8, va="bottom",
