@@ -7,7 +7,7 @@
   const GEO = DATA.geometry;
   const COLORS = DATA.colors;
   const RESERVED = new Set(["file", "view", "theta_in", "phi_in", "channel", "log",
-    "ndotl", "exposure", "gamma", "size", "dump", "lose"]);
+    "ndotl", "exposure", "gamma", "size", "dump", "lose", "overlay"]);
   const VIEWS = ["all", "polar", "cartesian", "sphere", "lobe", "albedo", "overlay"];
   const TITLES = { polar: "polar plot", cartesian: "cartesian plot (theta_V)",
     sphere: "lit sphere", lobe: "3D lobe (drag to turn)",
