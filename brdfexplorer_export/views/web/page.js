@@ -15,7 +15,10 @@
   const hash = new URLSearchParams(location.hash.slice(1));
   const DUMP = hash.get("dump") === "1";
   let VIEW = VIEWS.includes(hash.get("view")) ? hash.get("view") : "all";
-  const SIZE = Math.max(8, Math.min(1024, parseInt(hash.get("size") || "256", 10) || 256));
+  // sphere pixels per side: #size=N, else as large as view=sphere shows it, else 256
+  const SHOWN = Math.round(Math.min(window.innerWidth - 44, window.innerHeight - 220));
+  const SIZE = Math.max(8, Math.min(1024, parseInt(hash.get("size"), 10) ||
+    (VIEW === "sphere" ? Math.max(256, SHOWN) : 256)));
   const pageStatus = document.getElementById("brdfx-status");
   const main = document.getElementById("brdfx-main");
   const overlayPanel = document.getElementById("overlay");
