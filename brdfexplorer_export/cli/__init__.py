@@ -17,7 +17,8 @@ import warnings
 from .. import __version__
 from ..errors import BrdfxError
 
-COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view")
+COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view",
+                   "translate")
 
 DEMO_STEPS = (("export", "demo_step"), ("analysis", "demo_figures"),
               ("analysis", "demo_claims"), ("view", "demo_step"), ("bench", "demo_step"))

@@ -153,11 +153,19 @@ class Printer:
         inner = "".join(self.stmt(x, depth + 1) for x in s.stmts)
         return f"{pad}{{\n{inner}{pad}}}\n"
 
-    def _sub(self, s, depth):
+    def loop_guard(self) -> str | None:
+        """A statement each loop body starts with (a dialect's bound on endless
+        loops), or None."""
+        return None
+
+    def _sub(self, s, depth, loop=False):
         """A branch or loop body, always braced."""
         pad = self.indent_unit * depth
         stmts = s.stmts if isinstance(s, ast.Block) else [s]
+        guard = self.loop_guard() if loop else None
         inner = "".join(self.stmt(x, depth + 1) for x in stmts)
+        if guard:
+            inner = f"{self.indent_unit * (depth + 1)}{guard}\n{inner}"
         return f"{{\n{inner}{pad}}}"
 
     def s_If(self, s, depth, pad):
@@ -167,16 +175,25 @@ class Printer:
         return text + "\n"
 
     def s_For(self, s, depth, pad):
-        init = (self.stmt(s.init, 0).strip() if s.init is not None else "") or ";"
+        if isinstance(s.init, ast.Decl) and len(s.init.declarators) > 1:
+            # `for (float a = 0.0, b[2] = ...; ...)`: the declarations in a block of
+            # their own (a C++ declaration cannot mix arr<> and scalar types)
+            inner = self.stmt(s.init, depth + 1) + self._for(s, None, depth + 1)
+            return f"{pad}{{\n{inner}{pad}}}\n"
+        return self._for(s, s.init, depth)
+
+    def _for(self, s, init, depth):
+        pad = self.indent_unit * depth
+        init = (self.stmt(init, 0).strip() if init is not None else "") or ";"
         cond = self.expr(s.cond) if s.cond is not None else ""
         step = self.expr(s.step) if s.step is not None else ""
-        return f"{pad}for ({init} {cond}; {step}) {self._sub(s.body, depth)}\n"
+        return f"{pad}for ({init} {cond}; {step}) {self._sub(s.body, depth, True)}\n"
 
     def s_While(self, s, depth, pad):
-        return f"{pad}while ({self.expr(s.cond)}) {self._sub(s.body, depth)}\n"
+        return f"{pad}while ({self.expr(s.cond)}) {self._sub(s.body, depth, True)}\n"
 
     def s_DoWhile(self, s, depth, pad):
-        return f"{pad}do {self._sub(s.body, depth)} while ({self.expr(s.cond)});\n"
+        return f"{pad}do {self._sub(s.body, depth, True)} while ({self.expr(s.cond)});\n"
 
     def s_Break(self, s, depth, pad):
         return f"{pad}break;\n"

@@ -49,6 +49,9 @@ SCALAR_INT = {
     "min": "x < y ? x : y", "max": "x > y ? x : y", "clamp": "x < y ? y : (x > z ? z : x)",
 }
 
+# int operators whose C++ meaning differs from the evaluator's for some operands
+INT_HELPERS = {"/": "idiv_", "%": "imod_", "<<": "shl_", ">>": "shr_"}
+
 PRELUDE = r"""// GLSL types and built-ins for CUDA device code, written by brdfexplorer_export
 namespace glsl {
 #define GD __device__ __forceinline__
@@ -65,6 +68,21 @@ template <> struct traits<int> { using elem = int; static constexpr int n = 1, c
 template <> struct traits<bool> { using elem = bool; static constexpr int n = 1, cols = 0, rows = 0;
     GD static bool get(bool a, int) { return a; } };
 template <class E, int K> struct vec_of;
+// GLSL leaves int / 0 and % of negative operands undefined; these give what the
+// evaluator (and Mesa) computes: x / 0 = 0, % on the unsigned bit patterns, x % 0 = -1
+GD int idiv_(int a, int b) {
+    return b == 0 ? 0 : (b == -1 ? int(0u - unsigned(a)) : a / b);
+}
+GD int imod_(int a, int b) {
+    return b == 0 ? -1 : int(unsigned(a) % unsigned(b));
+}
+GD int shl_(int a, int b) { return int(unsigned(a) << (b & 31)); }
+GD int shr_(int a, int b) { return a >> (b & 31); }
+GD int &idiv_eq_(int &a, int b) { return a = idiv_(a, b); }
+GD int &imod_eq_(int &a, int b) { return a = imod_(a, b); }
+GD int &shl_eq_(int &a, int b) { return a = shl_(a, b); }
+GD int &shr_eq_(int &a, int b) { return a = shr_(a, b); }
+template <int... I> GD int lane_(int i) { constexpr int m[] = {I...}; return m[i]; }
 GD float smoothstep_(float e0, float e1, float x) {
     float t = fminf(fmaxf((x - e0) / (e1 - e0), 0.0f), 1.0f);
     return t * t * (3.0f - 2.0f * t);
@@ -123,7 +141,20 @@ template <class V, int... I> struct swizzle_ref_ {
     template <class B> GD R operator-=(const B &b) { return *this = R(*this) - b; }
     template <class B> GD R operator*=(const B &b) { return *this = R(*this) * b; }
     template <class B> GD R operator/=(const B &b) { return *this = R(*this) / b; }
+    using E = typename traits<V>::elem;
+    GD R operator++() { return *this = R(*this) + E(1); }
+    GD R operator--() { return *this = R(*this) - E(1); }
+    GD R operator++(int) { R old = *this; *this = old + E(1); return old; }
+    GD R operator--(int) { R old = *this; *this = old - E(1); return old; }
 };
+template <class T, int N> GD bool operator==(const arr<T, N> &a, const arr<T, N> &b) {
+    for (int i = 0; i < N; ++i)
+        if (!(a[i] == b[i])) return false;
+    return true;
+}
+template <class T, int N> GD bool operator!=(const arr<T, N> &a, const arr<T, N> &b) {
+    return !(a == b);
+}
 template <int... I, class V> GD swizzle_ref_<V, I...> swizzle_ref(V &v) { return {v}; }
 template <class T> GD T sq_(const T &a) { return a * a; }
 """
@@ -164,9 +195,11 @@ def _vector_ops():
             continue
         ops = ["+", "-", "*", "/"] + (["%", "&", "|", "^", "<<", ">>"] if base == "int" else [])
         for op in ops:
+            helper = INT_HELPERS.get(op) if base == "int" else None
             for lt, rt, lx, rx in ((v, v, "a.{}", "b.{}"), (v, e, "a.{}", "b"),
                                    (e, v, "a", "b.{}")):
-                comps = ", ".join(f"{lx.format(c)} {op} {rx.format(c)}" for c in m)
+                comps = ", ".join(f"{helper}({lx.format(c)}, {rx.format(c)})" if helper
+                                  else f"{lx.format(c)} {op} {rx.format(c)}" for c in m)
                 out.append(f"GD {v} operator{op}({lt} a, {rt} b) {{ return {v}{{{comps}}}; }}\n")
             out.append(f"GD {v} &operator{op}=({v} &a, {v} b) {{ return a = a {op} b; }}\n"
                        f"GD {v} &operator{op}=({v} &a, {e} b) {{ return a = a {op} b; }}\n")
@@ -389,17 +422,39 @@ def _matrix_builtins():
     return "".join(out)
 
 
+# plain C++17 in place of CUDA: device qualifiers defined away, the CUDA math
+# intrinsics the header calls written with <cmath>'s float overloads
+HOST_PRELUDE = r"""// host C++17 build: no CUDA header needed
+#include <cmath>
+#include <cstring>
+#define __device__
+#define __forceinline__ inline
+#define __constant__
+static inline float __int_as_float(int i) { float f; std::memcpy(&f, &i, 4); return f; }
+static inline int __float_as_int(float f) { int i; std::memcpy(&i, &f, 4); return i; }
+static inline float rsqrtf(float x) { return 1.0f / std::sqrt(x); }
+"""
+
+
 @functools.cache
-def header() -> str:
-    """The whole device header (text prepended to every translated program)."""
-    return (PRELUDE + _vector_types() + _matrix_types() + _scalar_builtins()
+def header(host: bool = False) -> str:
+    """The whole header (text prepended to every translated program): CUDA device
+    code, or with host=True plain C++17 for a CPU compiler."""
+    text = (PRELUDE + _vector_types() + _matrix_types() + _scalar_builtins()
             + _vector_ops() + _geometric() + _matrix_ops() + _componentwise()
             + _relational() + _matrix_builtins() + POSTLUDE + "}  // namespace glsl\n")
+    if host:   # glibc's ::isnan is the double one, its __log2f an internal name
+        text = HOST_PRELUDE + (text.replace("::isnan(", "std::isnan(")
+                               .replace("::isinf(", "std::isinf(")
+                               .replace("__log2f(", "log2f("))
+    return text
 
 
 # the names the header defines: a user identifier with one of them is renamed
 HEADER_NAMES = frozenset(
     ["glsl", "arr", "traits", "vec_of", "make", "swizzle", "swizzle_ref", "not_",
-     "smoothstep_", "sq_", "put_", "one_", "swizzle_ref_", "GD"]
+     "smoothstep_", "sq_", "put_", "one_", "swizzle_ref_", "GD", "idiv_", "imod_",
+     "shl_", "shr_", "idiv_eq_", "imod_eq_", "shl_eq_", "shr_eq_", "lane_", "std",
+     "rsqrtf"]
     + [vec(b, n) for b in ELEM for n in (2, 3, 4)]
     + [mat(c, r) for c in (2, 3, 4) for r in (2, 3, 4)])

@@ -400,3 +400,13 @@ def emit(brdf, loop_cap: int = LOOP_CAP) -> Emitted:
         return deep.run(Printer(brdf.program, brdf.ast, loop_cap).run)
     except GLSLError as exc:
         raise exc.located(brdf.path) from None
+
+
+def source(brdf, loop_cap: int = LOOP_CAP) -> str:
+    """A self-contained GLSL ES 3.00 text of a loaded program.BRDF: the header, the
+    parameters' uniforms and the printed code; a shader calls brdfx_init() and then
+    the printed BRDF (named in the last comment)."""
+    es = emit(brdf, loop_cap)
+    return (HEADER + es.uniform_block + es.source
+            + f"// call {INIT}() first, then vec3 {es.entry}(L, V, N, X, Y); "
+            + f"{es.looped()} is true when a loop was cut after {es.loop_cap} steps\n")

@@ -1,0 +1,166 @@
+"""The CUDA printer's translation, compiled as host C++17, computes what the evaluator does.
+
+Every corpus file (tests/glsl_corpus, tests/cuda_corpus), every brdfs/ file and (with
+BRDFX_REFERENCE_BRDFS) BRDF Explorer's 40 files are translated with
+`translate(..., "cuda", host=True)`, compiled together into one shared object (each in
+its own namespace with its own entry; a few translation units compiled in parallel)
+and run through ctypes on the same samples as the evaluator (float32), at the file's
+defaults and at two random parameter sets.
+
+Tolerance per lane and channel: |host - ev| <= ATOL * scale + RTOL * max(|host|, |ev|)
++ SPREAD * |ev - ev64|, where scale is the file's largest finite |ev| over the samples
+(a BRDF of 1e4 at the peak may be off by float32 noise of that size elsewhere) and
+ev64 the evaluator in float64 (how much float32 rounding alone moves this lane: the
+host's libm and NumPy's float32 functions may round differently). Non-finite values
+must match in kind (NaN / +inf / -inf) where the float64 evaluator is finite and the
+float32 one is not far from it; where float64 itself is non-finite, or float32 and
+float64 disagree in kind, GLSL leaves the result to rounding and either side may be
+anything.
+"""
+import glob
+import os
+
+import numpy as np
+import pytest
+
+from brdfexplorer_export.backends import host
+from brdfexplorer_export.errors import BrdfxError
+from brdfexplorer_export.glsl import program
+from brdfexplorer_export.glsl.emit import cuda
+
+HERE = os.path.dirname(__file__)
+CORPUS = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf"))
+                + glob.glob(os.path.join(HERE, "cuda_corpus", "*.brdf")))
+BRDFS = sorted(glob.glob(os.path.join(HERE, "..", "brdfs", "*.brdf")))
+REF = os.environ.get("BRDFX_REFERENCE_BRDFS")
+REF_FILES = sorted(glob.glob(os.path.join(REF, "*.brdf"))) if REF else []
+FILES = CORPUS + BRDFS + REF_FILES
+IDS = [os.path.relpath(f, os.path.join(HERE, "..")) if not f.startswith(REF or "\0")
+       else "ref/" + os.path.basename(f) for f in FILES]
+ATOL, RTOL, SPREAD = 1e-6, 1e-4, 8.0
+UNITS = 4          # translation units, compiled in parallel
+
+
+def _need_compiler():
+    if host.compiler() is None:
+        pytest.skip("no C++ compiler (clang++ or g++)")
+
+
+@pytest.fixture(scope="module")
+def library():
+    """(shared object, {path: (entry, loaded BRDF)}): every file, built once."""
+    _need_compiler()
+    header = cuda.header(host=True)
+    units, entries = [[] for _ in range(UNITS)], {}
+    for k, path in enumerate(FILES):
+        brdf = program.load(path)
+        printer, code = cuda.translate_parts(brdf, f"brdfx_f{k}", host=True)
+        units[k % UNITS].append(code + printer.host_entry(brdf, f"brdfx_eval{k}"))
+        entries[path] = (f"brdfx_eval{k}", brdf)
+    return host.build([header + "".join(u) for u in units if u]), entries
+
+
+def _unit(rng, n):
+    v = rng.normal(size=(n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    v[: 3 * n // 4, 2] = np.abs(v[: 3 * n // 4, 2])      # mostly the upper hemisphere
+    return v
+
+
+def samples(n=1500, seed=0):
+    rng = np.random.default_rng(seed)
+    L, V = _unit(rng, n), _unit(rng, n)
+    # edge lanes: L = V = N, grazing, L = -V (H = normalize(0))
+    L[:4] = [[0, 0, 1], [1, 0, 0], [0.6, 0, 0.8], [0, 0, 1]]
+    V[:4] = [[0, 0, 1], [1, 0, 0], [-0.6, 0, -0.8], [0, 0.6, 0.8]]
+    return L.astype(np.float32), V.astype(np.float32)
+
+
+def parameter_sets(brdf, seed=1):
+    rng = np.random.default_rng(seed)
+    sets = [{}]
+    for _ in range(2):
+        s = {}
+        for p in brdf.parameters:
+            if p.kind == "bool":
+                s[p.name] = bool(rng.integers(2))
+            elif p.kind == "color":
+                s[p.name] = tuple(rng.uniform(0, 1, 3))
+            else:
+                lo, hi = sorted((p.min, p.max))
+                s[p.name] = float(rng.uniform(lo, hi))
+        sets.append(s)
+    return sets
+
+
+def _kind(x):
+    return np.where(np.isnan(x), 1, np.where(x == np.inf, 2, np.where(x == -np.inf, 3, 0)))
+
+
+def check(brdf, run, L, V, params):
+    """Assert the host output run(dirs, flat params) agrees with the evaluator."""
+    try:
+        ev = brdf.evaluate(L, V, params=params)
+    except BrdfxError as exc:   # a loop that never ends: the host build gives NaN
+        assert "loop did not finish" in str(exc)
+        assert np.isnan(run(host.directions(L, V),
+                            host.parameter_values(brdf.parameters, params))).all()
+        return
+    ev64 = brdf.evaluate(L, V, params=params, precision="float64")
+    got = run(host.directions(L, V), host.parameter_values(brdf.parameters, params))
+    free = ~np.isfinite(ev64) | (_kind(ev) != _kind(ev64))
+    bad = (_kind(got) != _kind(ev)) & ~free
+    assert not bad.any(), (f"{params}: non-finite mismatch at {np.argwhere(bad)[:5]}: "
+                           f"host {got[bad][:5]}, evaluator {ev[bad][:5]}")
+    fin = np.isfinite(got) & np.isfinite(ev) & ~free
+    scale = np.max(np.abs(ev[fin]), initial=0.0)
+    with np.errstate(invalid="ignore"):   # inf - inf on the lanes `fin` leaves out
+        tol = (ATOL * scale + RTOL * np.maximum(np.abs(got), np.abs(ev))
+               + SPREAD * np.abs(ev.astype(np.float64) - ev64))
+    tol = np.where(fin, tol, np.inf)
+    err = np.where(fin, np.abs(got.astype(np.float64) - ev), 0.0)
+    worst = np.unravel_index(np.argmax(err - tol), err.shape)
+    assert (err <= tol).all(), (f"{params}: lane {worst[0]} (L {L[worst[0]]}, V "
+                                f"{V[worst[0]]}): host {got[worst]}, evaluator "
+                                f"{ev[worst]} (float64 {ev64[worst]})")
+
+
+@pytest.mark.parametrize("path", FILES, ids=IDS)
+def test_host_translation_computes_what_the_evaluator_does(library, path):
+    lib, entries = library
+    entry, brdf = entries[path]
+    L, V = samples()
+    for params in parameter_sets(brdf):
+        check(brdf, lambda d, p: host.call(lib, entry, d, p), L, V, params)
+
+
+def test_reference_files_are_all_there():
+    if not REF:
+        pytest.skip("BRDFX_REFERENCE_BRDFS is not set")
+    assert len(REF_FILES) == 40, f"expected BRDF Explorer's 40 files in {REF}"
+
+
+def test_host_evaluate_matches_the_layout():
+    """host.evaluate: parameters in file order (a colour is three floats), shapes."""
+    _need_compiler()
+    text = """analytic
+::begin parameters
+float a 0 2 1
+color c 0.1 0.2 0.3
+bool b 1
+::end parameters
+::begin shader
+vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
+{
+    return b ? c * a + L.x : vec3(V.y);
+}
+::end shader
+"""
+    brdf = program.loads(text)
+    L = np.array([[0.5, 0, 0.5], [0.25, 0, 0.75]], np.float32)
+    V = np.array([[0, 0.5, 0.5]], np.float32)
+    got = host.evaluate(brdf, L, V, params={"a": 2.0})
+    assert got.shape == (2, 3)
+    np.testing.assert_allclose(got, [[0.7, 0.9, 1.1], [0.45, 0.65, 0.85]], rtol=1e-6)
+    got = host.evaluate(brdf, L, V, params={"b": False})
+    np.testing.assert_array_equal(got, [[0.5] * 3] * 2)
