@@ -164,3 +164,26 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
     np.testing.assert_allclose(got, [[0.7, 0.9, 1.1], [0.45, 0.65, 0.85]], rtol=1e-6)
     got = host.evaluate(brdf, L, V, params={"b": False})
     np.testing.assert_array_equal(got, [[0.5] * 3] * 2)
+
+
+def test_translate_command(tmp_path):
+    """`brdfx translate`: the host C++ it writes compiles and runs; it refuses a file
+    brdfx did not write (without --force) and --host without --to cuda."""
+    _need_compiler()
+    from brdfexplorer_export.cli import main
+    src = os.path.join(HERE, "glsl_corpus", "copy_in_out.brdf")
+    out = tmp_path / "shader.cpp"
+    assert main(["translate", src, "--to", "cuda", "--host", "-o", str(out)]) == 0
+    brdf = program.load(src)
+    lib = host.build([out.read_text()])
+    L, V = samples(200)
+    check(brdf, lambda d, p: host.call(lib, "brdfx_eval", d, p), L, V, {})
+    assert main(["translate", src, "--to", "cuda", "-o", str(out)]) == 0   # its own file
+    assert "__global__ void brdfx_eval" in out.read_text()
+    mine = tmp_path / "mine.cpp"
+    mine.write_text("int main() {}\n")
+    assert main(["translate", src, "--to", "glsles", "-o", str(mine)]) == 2
+    assert mine.read_text() == "int main() {}\n"
+    assert main(["translate", src, "--to", "glsles", "--host", "-o", str(out)]) == 2
+    assert main(["translate", src, "--to", "glsles", "-o", str(mine), "--force"]) == 0
+    assert mine.read_text().startswith("#version 300 es\n")
