@@ -127,3 +127,29 @@ def test_float_literals_round_trip_in_float32():
         assert "." in text or "e" in text
     assert glsles.float_literal(1e39) == "intBitsToFloat(0x7f800000)"
     assert glsles.int_literal(-1) == "0xffffffff"
+
+
+def deep_sum_file(terms=600):
+    """A BRDF whose return is a sum of `terms` terms: deeper than Python's recursion
+    limit for a recursive printer, so printing is retried in deep.run's worker."""
+    body = "".join(" + n * 0.5" for _ in range(terms))
+    return ("analytic\n::begin parameters\nfloat n 0 2 1\n::end parameters\n::begin shader\n"
+            "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n"
+            f"    return vec3(L.x{body});\n}}\n::end shader\n")
+
+
+def test_a_deep_sum_prints_once(tmp_path):
+    """The retry after the recursion limit starts from a fresh printer: BRDF defined
+    once (a reused half-filled printer defined it inside itself), same values."""
+    brdf = program.loads(deep_sum_file())
+    es = glsles.emit(brdf)
+    assert es.source.count(f"vec3 {es.entry}(") == 1
+    assert es.source.count(f"void {glsles.INIT}()") == 1
+    again = reread(brdf, es)
+    L = directions(np.random.default_rng(3), 50)
+    assert np.array_equal(brdf.evaluate(L, [0, 0, 1]), again.evaluate(L, [0, 0, 1]))
+    if shutil.which("glslangValidator"):
+        src = tmp_path / "deep.frag"
+        src.write_text(fragment_shader(es))
+        r = subprocess.run(["glslangValidator", str(src)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stdout[-500:]

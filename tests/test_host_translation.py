@@ -38,7 +38,7 @@ FILES = CORPUS + BRDFS + REF_FILES
 IDS = [os.path.relpath(f, os.path.join(HERE, "..")) if not f.startswith(REF or "\0")
        else "ref/" + os.path.basename(f) for f in FILES]
 ATOL, RTOL, SPREAD = 1e-6, 1e-4, 8.0
-UNITS = 4          # translation units, compiled in parallel
+UNITS = max(2, os.cpu_count() or 1)   # translation units, compiled in parallel
 
 
 def _need_compiler():
@@ -117,8 +117,8 @@ def check(brdf, run, L, V, params):
     with np.errstate(invalid="ignore"):   # inf - inf on the lanes `fin` leaves out
         tol = (ATOL * scale + RTOL * np.maximum(np.abs(got), np.abs(ev))
                + SPREAD * np.abs(ev.astype(np.float64) - ev64))
+        err = np.where(fin, np.abs(got.astype(np.float64) - ev), 0.0)
     tol = np.where(fin, tol, np.inf)
-    err = np.where(fin, np.abs(got.astype(np.float64) - ev), 0.0)
     worst = np.unravel_index(np.argmax(err - tol), err.shape)
     assert (err <= tol).all(), (f"{params}: lane {worst[0]} (L {L[worst[0]]}, V "
                                 f"{V[worst[0]]}): host {got[worst]}, evaluator "
@@ -187,3 +187,15 @@ def test_translate_command(tmp_path):
     assert main(["translate", src, "--to", "glsles", "--host", "-o", str(out)]) == 2
     assert main(["translate", src, "--to", "glsles", "-o", str(mine), "--force"]) == 0
     assert mine.read_text().startswith("#version 300 es\n")
+
+
+def test_a_deep_sum_translates_once():
+    """600 terms: the CUDA printer's retry after the recursion limit starts afresh."""
+    _need_compiler()
+    from test_glsles import deep_sum_file
+    brdf = program.loads(deep_sum_file())
+    text = cuda.translate(brdf, host=True)
+    assert text.count(" BRDF(vec3 L, vec3 V") == 1
+    lib = host.build([text])
+    L, V = samples(100)
+    check(brdf, lambda d, p: host.call(lib, "brdfx_eval", d, p), L, V, {})

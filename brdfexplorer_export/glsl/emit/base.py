@@ -1,16 +1,23 @@
-"""A base printer from the resolved tree (glsl/ast.py nodes with resolver types) to C-like text.
+"""The base printer from the resolved tree (glsl/ast.py nodes with resolver types) to C-like text.
 
-Dialect printers (cuda.py, glsles.py) subclass Printer and override the hooks for types,
-literals, constructors, swizzles, built-in calls and declarations. The base class
-prints statements and operators with GLSL's (= C's) precedence and gives every symbol
-its printed name: globals and functions keep their names unless `reserved` (a dialect's
-keywords and header names) contains them; locals get one name per symbol within a
-function (`x`, `x_1`, ...), which also settles scope rules in which dialects differ
-(C++ puts a variable in scope inside its own initializer, GLSL after it).
+Both dialect printers (cuda.py: CUDA C++ and host C++17; glsles.py: GLSL ES 3.00)
+subclass Printer and override its hooks: names (global_name, new_function_name,
+_declare_local), types and declarations, literals, conversions, constructors,
+swizzles, built-in calls, the zero of an uninitialised variable and the loop guard.
+The base class prints statements and operators with GLSL's (= C's) precedence and
+gives every symbol its printed name: by default globals and functions keep their
+names unless `reserved` (a dialect's keywords and header names) contains them, and
+locals get one name per symbol within a function (`x`, `x_1`, ...), which also
+settles scope rules in which dialects differ (C++ puts a variable in scope inside
+its own initializer, GLSL after it).
+
+A printer fills its tables as it prints, so one printer prints once: fresh_run()
+makes a new one for each attempt when deep.run() retries after Python's recursion
+limit (a retry on a half-filled printer would print its output twice).
 """
 from __future__ import annotations
 
-from .. import ast
+from .. import ast, deep
 
 # C precedence levels (higher binds tighter), shared by GLSL, GLSL ES and C++
 PREC = {"||": 1, "^^": 2, "&&": 3, "|": 4, "^": 5, "&": 6, "==": 7, "!=": 7,
@@ -41,12 +48,18 @@ class Printer:
         self.taken = set()         # every printed global / function name
         self._all_idents = _identifiers(items)
         for sym in program.globals:
-            self.names[id(sym)] = self._fresh(sym.name, self.taken)
-        for item in items:
-            if isinstance(item, ast.FunctionDef) and item.name not in self.taken:
-                self.names[item.name] = self._fresh(item.name, self.taken)
+            self.names[id(sym)] = self.global_name(sym)
+        for item in items:   # overloads share their name
+            if isinstance(item, ast.FunctionDef) and item.name not in self.names:
+                self.names[item.name] = self.new_function_name(item.name)
 
     # ------------------------------------------------------------ names
+    def global_name(self, sym) -> str:
+        return self._fresh(sym.name, self.taken)
+
+    def new_function_name(self, name: str) -> str:
+        return self._fresh(name, self.taken)
+
     def _fresh(self, name, taken):
         """name, or name_1, name_2 ... : not reserved, not taken, not any other identifier."""
         if name not in self.reserved and name not in taken:
@@ -84,6 +97,10 @@ class Printer:
 
     def constructor(self, e) -> str:
         raise NotImplementedError
+
+    def default_init(self, t) -> str | None:
+        """The initializer of a local declared without one (None: none printed)."""
+        return None
 
     def convert(self, e) -> str:
         raise NotImplementedError
@@ -143,7 +160,8 @@ class Printer:
         const = "const " if "const" in s.qualifiers else ""
         out = []
         for d in s.declarators:
-            init = None if d.init is None else self.expr(d.init, P_ASSIGN)
+            init = self.default_init(d.type) if d.init is None else \
+                self.expr(d.init, P_ASSIGN)
             self._declare_local(d.sym)   # after the initializer: GLSL's scope rule
             text = const + self.declaration(d.type, self.sym_name(d.sym))
             out.append(f"{pad}{text}{'' if init is None else ' = ' + init};\n")
@@ -274,6 +292,15 @@ class Printer:
 
     def x_Sequence(self, e):
         return ", ".join(self.expr(x, P_SEQ) for x in e.exprs), P_SEQ
+
+
+def fresh_run(make, method: str):
+    """(printer, printer.method()) for a new printer make(), with all the recursion
+    the shader's nesting needs (deep.run; each attempt gets its own printer)."""
+    def attempt():
+        p = make()
+        return p, getattr(p, method)()
+    return deep.run(attempt)
 
 
 def _identifiers(items) -> set:

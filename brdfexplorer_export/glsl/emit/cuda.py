@@ -34,12 +34,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import ast, deep
+from .. import ast
 from ..builtins import BUILTINS
 from ..compile import LOOP_CAP
 from ..errors import GLSLError
 from ..fold import value as constant_value
-from .base import P_ASSIGN, P_ATOM, P_POSTFIX, EmitError, Printer, written_globals
+from .base import P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run, written_globals
 from .cuda_header import ELEM, HEADER_NAMES, INT_HELPERS, header, mat, vec
 
 NAMESPACE = "brdfx_shader"
@@ -226,6 +226,9 @@ class CudaPrinter(Printer):
 
     def declaration(self, t, name):
         return f"{self.type_name(t)} {name}"
+
+    def default_init(self, t):
+        return f"{self.type_name(t)}{{}}"   # the evaluator's zero, not C++'s garbage
 
     def param(self, p, t):
         sym = getattr(p, "sym", None)
@@ -520,11 +523,9 @@ def _indent(text):
 def translate_parts(brdf, namespace=NAMESPACE, host=False):
     """(printer, code in `namespace`) of a loaded program.BRDF (host: with the host
     build's loop guard); EmitError -> BrdfxError with the file's line and column."""
-    def attempt():   # a fresh printer per attempt: deep.run may retry
-        p = CudaPrinter(brdf.ast, brdf.program, namespace, LOOP_CAP if host else None)
-        return p, p.program_text()
     try:
-        return deep.run(attempt)     # printing recurses per nesting level
+        return fresh_run(lambda: CudaPrinter(brdf.ast, brdf.program, namespace,
+                                             LOOP_CAP if host else None), "program_text")
     except GLSLError as exc:
         raise exc.located(brdf.path) from None
     except EmitError as exc:

@@ -6,9 +6,10 @@
     es.uniforms["n"]               # the printed name of parameter n
     es.entry                       # the printed name of BRDF
 
-The tree is the evaluator's own (grammar.py, annotated by resolve.py), so the printed
-code is the file's code: nothing is rewritten from its text. What GLSL ES needs that
-GLSL 4.10 does not, and how the printer provides it:
+The tree is the evaluator's own (parser.py, annotated by resolve.py), so the printed
+code is the file's code: nothing is rewritten from its text. The printer is base.py's
+(statements, operators with C's precedence) with GLSL ES hooks. What GLSL ES needs
+that GLSL 4.10 does not, and how the printer provides it:
 - no implicit int -> float conversion: the resolver's Convert nodes are printed as
   constructors (`float(i)`, `vec3(iv)`);
 - a shader may not redefine a built-in (BRDF Explorer's files define `reflect`), and a
@@ -26,7 +27,6 @@ GLSL 4.10 does not, and how the printer provides it:
   loop_cap all loops break, so an endless loop cannot hang the GPU; the view reports
   `looped(es)` as the evaluator reports its loop cap.
 Precision: highp float and int, the float32 of BRDF Explorer's GPU shaders.
-Expressions are printed fully parenthesised: precedence never has to be re-derived.
 """
 from __future__ import annotations
 
@@ -35,16 +35,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import ast, deep
-from ..errors import GLSLError
+from .. import ast
 from ..compile import LOOP_CAP
+from ..errors import GLSLError
 from ..types import Type
+from .base import P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run
 
 HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
 STEPS = "brdfx_steps"
 INIT = "brdfx_init"
-_ATOMS = (ast.Literal, ast.Name, ast.Call, ast.Constructor, ast.Index, ast.Field,
-          ast.Convert, ast.Postfix, ast.Sequence)
 _POLYFILLED = ("fma", "frexp", "ldexp")
 
 
@@ -99,39 +98,82 @@ def int_literal(value: int) -> str:
     return str(value) if value >= 0 else hex(value & 0xFFFFFFFF)
 
 
-class Printer:
-    def __init__(self, program, items, loop_cap=LOOP_CAP):
-        self.program = program
-        self.items = items
+class GlslesPrinter(Printer):
+    """The base printer (base.py) with GLSL ES's names, literals, conversions, loop
+    guard and polyfilled built-ins."""
+
+    def __init__(self, items, program, loop_cap=LOOP_CAP):
         self.loop_cap = loop_cap
-        self.names: dict[int, str] = {}
-        self.func_names: dict[str, str] = {}
         self.polyfills: set = set()
         self.deferred: list[str] = []
-        self.lines: list[str] = []
-        self.depth = 0
+        self._nfuncs = 0
+        super().__init__(items, program)
 
     # ------------------------------------------------------------ names
-    def sym_name(self, sym) -> str:
-        key = id(sym)
-        if key not in self.names:
-            if sym.kind == "local":
-                prefix = f"l{sym.slot}"
-            elif sym.qualifier == "uniform" and sym.pos is None:
-                prefix = f"u{sym.slot}"       # a parameter of the file
-            else:
-                prefix = f"g{sym.slot}"
-            self.names[key] = f"{prefix}_{_clean(sym.name)}"
-        return self.names[key]
+    def global_name(self, sym) -> str:
+        # a parameter of the file (u), or a global of the snippet (g)
+        prefix = "u" if sym.qualifier == "uniform" and sym.pos is None else "g"
+        return f"{prefix}{sym.slot}_{_clean(sym.name)}"
 
-    def func_name(self, name: str) -> str:
-        if name not in self.func_names:
-            self.func_names[name] = f"f{len(self.func_names)}_{_clean(name)}"
-        return self.func_names[name]
+    def new_function_name(self, name: str) -> str:
+        self._nfuncs += 1
+        return f"f{self._nfuncs - 1}_{_clean(name)}"
 
-    # ------------------------------------------------------------ output
-    def line(self, text: str) -> None:
-        self.lines.append("    " * self.depth + text)
+    def _declare_local(self, sym):
+        self.names[id(sym)] = f"l{sym.slot}_{_clean(sym.name)}"
+
+    # ------------------------------------------------------------ dialect hooks
+    def type_name(self, t) -> str:
+        return type_name(t)
+
+    def declaration(self, t, name):
+        return declaration(t, name)
+
+    def default_init(self, t):
+        return zero(t)     # the evaluator's zero (GLSL leaves the value undefined)
+
+    def loop_guard(self):
+        return f"if (++{STEPS} > {self.loop_cap}) break;"
+
+    def literal(self, e):
+        if e.ltype == "float":
+            return float_literal(e.value)
+        if e.ltype == "int":
+            return int_literal(e.value)
+        return "true" if e.value else "false"
+
+    def convert(self, e):
+        op = e.operand
+        if isinstance(op, ast.Literal) and e.type.is_scalar:   # 2 -> 2.0, exactly
+            return float_literal(float(op.value))
+        return f"{type_name(e.type)}({self.expr(op, P_ASSIGN)})"
+
+    def constructor(self, e):
+        t = e.type
+        head = type_name(t) + (f"[{t.array}]" if t.array is not None else "")
+        return f"{head}({', '.join(self.expr(a, P_ASSIGN) for a in e.args)})"
+
+    def swizzle(self, e, write):
+        return f"{self.expr(e.base, P_POSTFIX - 0.1)}.{e.name}"
+
+    def builtin_call(self, e, args):
+        if e.name in _POLYFILLED:
+            self.polyfills.add((e.name, e.target.params[0]))
+            self.polyfills.add((e.name, Type("float")))   # vector forms call it
+            return f"brdfx_{e.name}({', '.join(args)})"
+        return f"{e.name}({', '.join(args)})"
+
+    # ------------------------------------------------------------ program
+    def global_decl(self, sym, init):
+        name, t = self.sym_name(sym), sym.type
+        value = self.expr(init, P_ASSIGN) if init is not None else zero(t)
+        if sym.const:
+            return f"const {declaration(t, name)} = {value};\n"
+        if init is None or init.const:
+            return f"{declaration(t, name)} = {value};\n"
+        # GLSL ES wants a constant here: brdfx_init() assigns it before BRDF runs
+        self.deferred.append(f"    {name} = {value};\n")
+        return f"{declaration(t, name)} = {zero(t)};\n"
 
     def run(self) -> Emitted:
         uniforms, decls = {}, []
@@ -140,205 +182,18 @@ class Printer:
                 name = self.sym_name(sym)
                 uniforms[sym.name] = name
                 decls.append(f"uniform {declaration(sym.type, name)};\n")
-        self.line(f"int {STEPS} = 0;")
-        body_start = len(self.lines)
+        body = []
         for item in self.items:
             if isinstance(item, ast.FunctionDef):
-                self.function(item)
+                body.append(self.function(item))
             elif isinstance(item, ast.Decl):
-                self.global_decl(item)
-        self.lines[body_start:body_start] = self.polyfill_lines()
-        self.line(f"void {INIT}() {{")
-        self.depth += 1
-        self.line(f"{STEPS} = 0;")
-        for text in self.deferred:
-            self.line(text)
-        self.depth -= 1
-        self.line("}")
-        return Emitted("".join(decls), "\n".join(self.lines) + "\n",
-                       self.func_name("BRDF"), uniforms, self.loop_cap)
+                body += [self.global_decl(d.sym, d.init) for d in item.declarators]
+        init = f"void {INIT}() {{\n    {STEPS} = 0;\n{''.join(self.deferred)}}}\n"
+        source = "\n".join([f"int {STEPS} = 0;"] + self.polyfill_lines()) + "\n" \
+            + "".join(body) + init
+        return Emitted("".join(decls), source, self.function_name("BRDF"), uniforms,
+                       self.loop_cap)
 
-    # ------------------------------------------------------------ top level
-    def global_decl(self, d) -> None:
-        for dec in d.declarators:
-            sym, t = dec.sym, dec.type
-            name = self.sym_name(sym)
-            init = dec.init
-            value = self.expr(init, top=True) if init is not None else zero(t)
-            if sym.const:
-                self.line(f"const {declaration(t, name)} = {value};")
-            elif init is None or init.const:
-                self.line(f"{declaration(t, name)} = {value};")
-            else:
-                self.line(f"{declaration(t, name)} = {zero(t)};")
-                self.deferred.append(f"{name} = {value};")
-
-    def function(self, f) -> None:
-        params = []
-        for p, t in zip(f.params, f.ptypes):
-            if f.body is not None and p.sym is not None:
-                text = declaration(t, self.sym_name(p.sym))
-            else:   # a prototype, or an unnamed parameter: the type alone
-                text = type_name(t) + (f"[{t.array}]" if t.array is not None else "")
-            params.append(f"{p.qualifier} {text}")
-        head = f"{type_name(f.ret)} {self.func_name(f.name)}({', '.join(params)})"
-        if f.body is None:
-            self.line(head + ";")
-            return
-        self.line(head + " {")
-        self.block_body(f.body.stmts)
-        self.line("}")
-
-    # ------------------------------------------------------------ statements
-    def block_body(self, stmts, guard=False) -> None:
-        self.depth += 1
-        if guard:
-            self.line(f"if (++{STEPS} > {self.loop_cap}) break;")
-        for s in stmts:
-            self.stmt(s)
-        self.depth -= 1
-
-    def body(self, s, guard=False) -> None:
-        """A branch or loop body, always printed as a block."""
-        stmts = s.stmts if isinstance(s, ast.Block) else [s]
-        self.block_body(stmts, guard)
-
-    def local_decl(self, d) -> list[str]:
-        out = []
-        const = "const " if "const" in d.qualifiers else ""
-        for dec in d.declarators:
-            name = self.sym_name(dec.sym)
-            init = self.expr(dec.init, top=True) if dec.init is not None else \
-                zero(dec.type)
-            out.append(f"{const}{declaration(dec.type, name)} = {init};")
-        return out
-
-    def stmt(self, s) -> None:
-        getattr(self, "s_" + type(s).__name__)(s)
-
-    def s_Decl(self, s):
-        for text in self.local_decl(s):
-            self.line(text)
-
-    def s_ExprStmt(self, s):
-        self.line(self.expr(s.expr, top=True) + ";")
-
-    def s_Block(self, s):
-        self.line("{")
-        self.body(s)
-        self.line("}")
-
-    def s_If(self, s):
-        self.line(f"if ({self.expr(s.cond, top=True)}) {{")
-        self.body(s.then)
-        if s.orelse is not None:
-            self.line("} else {")
-            self.body(s.orelse)
-        self.line("}")
-
-    def s_For(self, s):
-        # the init declares into a scope of its own, as in GLSL; names are unique
-        self.line("{")
-        self.depth += 1
-        if s.init is not None:
-            self.stmt(s.init)
-        cond = self.expr(s.cond, top=True) if s.cond is not None else ""
-        step = self.expr(s.step, top=True) if s.step is not None else ""
-        self.line(f"for (; {cond}; {step}) {{")
-        self.body(s.body, guard=True)
-        self.line("}")
-        self.depth -= 1
-        self.line("}")
-
-    def s_While(self, s):
-        self.line(f"while ({self.expr(s.cond, top=True)}) {{")
-        self.body(s.body, guard=True)
-        self.line("}")
-
-    def s_DoWhile(self, s):
-        self.line("do {")
-        self.body(s.body, guard=True)
-        self.line(f"}} while ({self.expr(s.cond, top=True)});")
-
-    def s_Break(self, s):
-        self.line("break;")
-
-    def s_Continue(self, s):
-        self.line("continue;")
-
-    def s_Return(self, s):
-        self.line("return;" if s.value is None else
-                  f"return {self.expr(s.value, top=True)};")
-
-    def s_Empty(self, s):
-        pass
-
-    def s_Precision(self, s):
-        pass    # HEADER sets highp for everything
-
-    # ------------------------------------------------------------ expressions
-    def expr(self, e, top=False) -> str:
-        text = getattr(self, "x_" + type(e).__name__)(e)
-        return text if top or isinstance(e, _ATOMS) else f"({text})"
-
-    def x_Literal(self, e):
-        if e.ltype == "float":
-            return float_literal(e.value)
-        if e.ltype == "int":
-            return int_literal(e.value)
-        return "true" if e.value else "false"
-
-    def x_Name(self, e):
-        return self.sym_name(e.sym)
-
-    def x_Convert(self, e):
-        op = e.operand
-        if isinstance(op, ast.Literal) and e.type.is_scalar:   # 2 -> 2.0, exactly
-            return float_literal(float(op.value))
-        return f"{type_name(e.type)}({self.expr(e.operand, top=True)})"
-
-    def x_Constructor(self, e):
-        t = e.type
-        head = type_name(t) + (f"[{t.array}]" if t.array is not None else "")
-        return f"{head}({', '.join(self.expr(a, top=True) for a in e.args)})"
-
-    def x_Call(self, e):
-        args = ", ".join(self.expr(a, top=True) for a in e.args)
-        target = e.target
-        if isinstance(target, ast.FunctionDef):
-            return f"{self.func_name(e.name)}({args})"
-        if e.name in _POLYFILLED:
-            self.polyfills.add((e.name, target.params[0]))
-            self.polyfills.add((e.name, Type("float")))   # vector forms call it
-            return f"brdfx_{e.name}({args})"
-        return f"{e.name}({args})"
-
-    def x_Index(self, e):
-        return f"{self.expr(e.base)}[{self.expr(e.index, top=True)}]"
-
-    def x_Field(self, e):
-        return f"{self.expr(e.base)}.{e.name}"
-
-    def x_Unary(self, e):
-        return f"{e.op}{self.expr(e.operand)}"
-
-    def x_Postfix(self, e):
-        return f"{self.expr(e.operand)}{e.op}"
-
-    def x_Binary(self, e):
-        return f"{self.expr(e.left)} {e.op} {self.expr(e.right)}"
-
-    def x_Ternary(self, e):
-        return f"{self.expr(e.cond)} ? {self.expr(e.a)} : {self.expr(e.b)}"
-
-    def x_Assign(self, e):
-        return f"{self.expr(e.target)} {e.op} {self.expr(e.value)}"
-
-    def x_Sequence(self, e):
-        # always in parentheses: a bare comma would split a declaration or call
-        return "(" + ", ".join(self.expr(x) for x in e.exprs) + ")"
-
-    # ------------------------------------------------------------ built-ins
     def polyfill_lines(self) -> list[str]:
         out = []
         for name, t in sorted(self.polyfills, key=lambda k: (k[0], k[1].components)):
@@ -396,10 +251,13 @@ _POLYFILL = {name: _polyfill(name) for name in _POLYFILLED}
 
 def emit(brdf, loop_cap: int = LOOP_CAP) -> Emitted:
     """GLSL ES 3.00 of a loaded program.BRDF (parsed and resolved)."""
-    try:   # printing recurses per nesting level, like the other stages
-        return deep.run(Printer(brdf.program, brdf.ast, loop_cap).run)
+    try:
+        _, es = fresh_run(lambda: GlslesPrinter(brdf.ast, brdf.program, loop_cap), "run")
+        return es
     except GLSLError as exc:
         raise exc.located(brdf.path) from None
+    except EmitError as exc:
+        raise brdf.error(exc.message, exc.pos) from None
 
 
 def source(brdf, loop_cap: int = LOOP_CAP) -> str:
