@@ -153,3 +153,19 @@ def test_a_deep_sum_prints_once(tmp_path):
         src.write_text(fragment_shader(es))
         r = subprocess.run(["glslangValidator", str(src)], capture_output=True, text=True)
         assert r.returncode == 0, r.stdout[-500:]
+
+
+@pytest.mark.skipif(shutil.which("glslangValidator") is None,
+                    reason="glslangValidator (Debian glslang-tools) not installed")
+def test_a_page_whose_shader_fails_is_an_error(tmp_path, monkeypatch):
+    """brdfx view refuses to write a page whose shader glslang refuses (named file)."""
+    from brdfexplorer_export.errors import BrdfxError
+    from brdfexplorer_export.views import web
+    path = os.path.join(ROOT, "brdfs", "blinn_phong.brdf")
+    with pytest.raises(BrdfxError, match="blinn_phong.brdf.*does not compile"):
+        glsles.check_compiles("#version 300 es\nvoid main() { x; }\n", path)
+    monkeypatch.setattr(web, "fragment_shader", lambda es: "#version 300 es\nbroken\n")
+    out = tmp_path / "view.html"
+    with pytest.raises(BrdfxError, match="does not compile"):
+        web.write_view([path], str(out))
+    assert not out.exists()

@@ -171,7 +171,7 @@ def _lobe_program(method_name: str, delivery):
     m = lobes.get(method_name)
     g = m.glsl(m, delivery)
     source = ("#version 410\nuniform float brdfx_n;\n"
-              + "".join(text for _, text in g.blocks) + g.function
+              + g.source
               + "in float brdfx_c;\nout float brdfx_out;\nvoid main()\n{\n"
               f"    brdfx_out = {m.function_name}(brdfx_c, brdfx_n);\n"
               "    gl_Position = vec4(0.0);\n}\n")

@@ -69,7 +69,7 @@ class Variant:
     def glsl(self) -> str:
         """The variant's GLSL: helper blocks, then `float lobe_<name>(float c, float n)`."""
         g = self.m.glsl(self.m, self.delivery or lobes.Delivery())
-        return "".join(text for _, text in g.blocks) + g.function
+        return g.source
 
     @property
     def function_name(self) -> str:

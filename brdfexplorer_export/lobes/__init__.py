@@ -71,6 +71,12 @@ class Glsl:
     blocks: tuple[tuple[str, str], ...]   # (key, text): helpers shared between methods
     function: str                         # defines float lobe_<name>(float c, float n)
 
+    @property
+    def source(self) -> str:
+        """The lobe alone as GLSL: its helper blocks, then its function (a file that
+        holds several lobes shares the blocks instead: brdf/export.py)."""
+        return "".join(text for _, text in self.blocks) + self.function
+
 
 @dataclass(frozen=True)
 class Method:

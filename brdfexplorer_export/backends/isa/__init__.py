@@ -137,7 +137,7 @@ def _lobe_code(j: Job) -> tuple[str, str]:
         return j.code, j.function
     m = _method(j.method)
     g = m.glsl(m, lobes.Delivery(mode=lobes.default_mode(m)))
-    return "".join(text for _, text in g.blocks) + g.function, m.function_name
+    return g.source, m.function_name
 
 
 # ------------------------------------------------------------------ AMD

@@ -31,11 +31,14 @@ Precision: highp float and int, the float32 of BRDF Explorer's GPU shaders.
 from __future__ import annotations
 
 import re
+import shutil
+import subprocess
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import ast
+from ...errors import BrdfxError
 from ..compile import LOOP_CAP
 from ..errors import GLSLError
 from ..types import Type
@@ -268,3 +271,18 @@ def source(brdf, loop_cap: int = LOOP_CAP) -> str:
     return (HEADER + es.uniform_block + es.source
             + f"// call {INIT}() first, then vec3 {es.entry}(L, V, N, X, Y); "
             + f"{es.looped()} is true when a loop was cut after {es.loop_cap} steps\n")
+
+
+def check_compiles(shader: str, path=None) -> None:
+    """BrdfxError naming path when glslangValidator (Debian glslang-tools) refuses the
+    fragment shader text; nothing when it accepts it or is not installed (the browser
+    then reports a failed compile on the page, per file)."""
+    tool = shutil.which("glslangValidator")
+    if tool is None:
+        return
+    r = subprocess.run([tool, "--stdin", "-S", "frag"], input=shader, capture_output=True,
+                       text=True)
+    if r.returncode:
+        errors = [ln for ln in r.stdout.splitlines() if ln.startswith("ERROR")]
+        raise BrdfxError("the GLSL ES translation does not compile (glslang): "
+                         + (errors[0] if errors else r.stdout.strip()[-300:]), path)

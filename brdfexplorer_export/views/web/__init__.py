@@ -65,8 +65,10 @@ def file_data(path, name: str) -> dict:
         params.append({"kind": p.kind, "name": p.name, "min": p.min, "max": p.max,
                        "default": list(p.default) if p.kind == "color" else p.default,
                        "uniform": es.uniforms[p.name]})
+    shader = fragment_shader(es)
+    glsles.check_compiles(shader, brdf.path)   # a page that cannot draw: an error now
     return {"name": name, "params": params, "comments": list(brdf.file.comments),
-            "shader": fragment_shader(es), "loopCap": es.loop_cap}
+            "shader": shader, "loopCap": es.loop_cap}
 
 
 def page_data(paths) -> dict:
