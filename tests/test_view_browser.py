@@ -33,9 +33,10 @@ REF = os.environ.get("BRDFX_REFERENCE_BRDFS")
 SHIPPED = sorted(glob.glob(os.path.join(REF, "*.brdf"))) if REF else []
 FILES = OWN + CORPUS + SHIPPED
 SIZE = 64            # sphere pixels per side in the test page
-# values GLSL leaves undefined (NaN operands of min/max/clamp), which the evaluator
-# gives as llvmpipe does and SwiftShader does not: drawn, not compared
-UNDEFINED = {"edge_values.brdf"}
+# values GLSL leaves undefined (NaN operands of min/max/clamp; int x / 0, % of negative
+# operands), which the evaluator gives as llvmpipe does and SwiftShader does not:
+# drawn, not compared
+UNDEFINED = {"edge_values.brdf", "int_ops.brdf"}
 CHROMIUM = os.environ.get("BRDFX_CHROMIUM") or shutil.which("chromium") \
     or shutil.which("chromium-browser")
 FLAGS = ["--headless", "--no-sandbox", "--enable-unsafe-swiftshader", "--use-gl=angle",
