@@ -19,6 +19,7 @@ anything.
 """
 import glob
 import os
+import random
 
 import numpy as np
 import pytest
@@ -199,3 +200,64 @@ def test_a_deep_sum_translates_once():
     lib = host.build([text])
     L, V = samples(100)
     check(brdf, lambda d, p: host.call(lib, "brdfx_eval", d, p), L, V, {})
+
+
+# ------------------------------------------------------------------ random programs
+def _expr(r, depth):
+    """A random float expression over a, b, c, the global g and the vector w, full of
+    operands that write what others read (assignments, ++, inout calls, swizzles)."""
+    k = r.randrange(16 if depth < 3 else 2)
+    v, sub = r.choice("abcg"), (lambda: _expr(r, depth + 1))
+    return [
+        lambda: v, lambda: r.choice(["1.0", "0.5", "2.0", "-1.5"]),
+        lambda: f"({sub()} {r.choice('+-*')} {sub()})",
+        lambda: f"({v} {r.choice(['+=', '-=', '*=', '='])} {sub()})",
+        lambda: f"({v}{r.choice(['++', '--'])})", lambda: f"(++{v})",
+        lambda: f"f({sub()}, {sub()})", lambda: f"max({sub()}, {sub()})",
+        lambda: f"vec2({sub()}, {sub()}).{r.choice('xy')}",
+        lambda: f"bump({v}, {sub()})", lambda: f"wg({sub()})",
+        lambda: f"({sub()} < {sub()} ? {sub()} : {sub()})",
+        lambda: f"w.{r.choice('xyz')}",
+        lambda: (f"(w.{r.choice(['yz', 'zx', 'xzy'])}[{r.randrange(2)}] "
+                 f"{r.choice(['+=', '=', '*='])} {sub()})"),
+        lambda: f"bump(w.{r.choice('xyz')}, {sub()})",
+        lambda: f"(w.{r.choice(['xy', 'zy'])}{r.choice(['++', '--'])}).x",
+    ][k]()
+
+
+def random_program(seed) -> str:
+    r = random.Random(seed)
+    body = "".join(f"    {r.choice('abcg')} = {_expr(r, 0)};\n" for _ in range(4))
+    return f"""analytic
+::begin parameters
+float n 0 2 1
+::end parameters
+::begin shader
+float g = 0.25;
+float f(float x, float y) {{ return x * 10.0 + y; }}
+float bump(inout float x, float by) {{ x += by; g += 1.0; return x * 2.0; }}
+float wg(float x) {{ g = g * 0.5 + x; return g; }}
+vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
+{{
+    float a = L.x; float b = V.y + n; float c = 1.0; vec3 w = L;
+{body}    return vec3(a + g + w.x, b + w.y, c + w.z) * 0.001;
+}}
+::end shader
+"""
+
+
+def test_random_writing_expressions_agree():
+    """150 random programs whose operands write what other operands read: the host
+    build gives the evaluator's values (with the evaluation-order temporaries switched
+    off, 3 of these 150 differ; with clang 14)."""
+    _need_compiler()
+    brdfs = [program.loads(random_program(s), f"<random {s}>") for s in range(150)]
+    parts = []
+    for k, brdf in enumerate(brdfs):
+        printer, code = cuda.translate_parts(brdf, f"brdfx_r{k}", host=True)
+        parts.append(code + printer.host_entry(brdf, f"brdfx_rand{k}"))
+    header = cuda.header(host=True)
+    lib = host.build([header + "".join(parts[i::UNITS]) for i in range(UNITS)])
+    L, V = samples(40)
+    for k, brdf in enumerate(brdfs):
+        check(brdf, lambda d, p: host.call(lib, f"brdfx_rand{k}", d, p), L, V, {})
