@@ -24,10 +24,13 @@ import random
 import numpy as np
 import pytest
 
-from brdfexplorer_export.backends import host
+from brdfexplorer_export.backends import host, isa
+from brdfexplorer_export.backends.isa import cost, nvidia
+from brdfexplorer_export.cli import main
 from brdfexplorer_export.errors import BrdfxError
-from brdfexplorer_export.glsl import program
+from brdfexplorer_export.glsl import emit, program
 from brdfexplorer_export.glsl.emit import cuda
+from test_glsles import deep_sum_file
 
 HERE = os.path.dirname(__file__)
 CORPUS = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf"))
@@ -171,7 +174,6 @@ def test_translate_command(tmp_path):
     """`brdfx translate`: the host C++ it writes compiles and runs; it refuses a file
     brdfx did not write (without --force) and --host without --to cuda."""
     _need_compiler()
-    from brdfexplorer_export.cli import main
     src = os.path.join(HERE, "glsl_corpus", "copy_in_out.brdf")
     out = tmp_path / "shader.cpp"
     assert main(["translate", src, "--to", "cuda", "--host", "-o", str(out)]) == 0
@@ -193,7 +195,6 @@ def test_translate_command(tmp_path):
 def test_a_deep_sum_translates_once():
     """600 terms: the CUDA printer's retry after the recursion limit starts afresh."""
     _need_compiler()
-    from test_glsles import deep_sum_file
     brdf = program.loads(deep_sum_file())
     text = cuda.translate(brdf, host=True)
     assert text.count(" BRDF(vec3 L, vec3 V") == 1
@@ -261,3 +262,16 @@ def test_random_writing_expressions_agree():
     L, V = samples(40)
     for k, brdf in enumerate(brdfs):
         check(brdf, lambda d, p: host.call(lib, f"brdfx_rand{k}", d, p), L, V, {})
+
+
+def test_device_translation_compiles_for_sm_90():
+    """`brdfx translate --to cuda` (no --host): the kernel brdfx_eval comes out of
+    NVRTC and ptxas with code that calls BRDF (more than a load, a store and an exit)."""
+    why = isa.available_targets()["sm_90"]
+    if why:
+        if os.environ.get("BRDFX_REQUIRE_ISA", "") not in ("", "0"):
+            pytest.fail(f"BRDFX_REQUIRE_ISA is set but sm_90 is unavailable: {why}")
+        pytest.skip(f"sm_90 unavailable: {why}")
+    text = emit.translate(os.path.join(HERE, "glsl_corpus", "copy_in_out.brdf"), "cuda")
+    functions, _ = nvidia.sass(text, "sm_90")
+    assert len(cost.nvidia_instructions(functions["brdfx_eval"])) > 10
