@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 
-from .. import __version__, outputs
+from .. import outputs
 from ..errors import BrdfxError
 from ..glsl import emit
 

@@ -314,14 +314,17 @@ def _identifiers(items) -> set:
     return out
 
 
+def lvalue_root(e):
+    """The variable an l-value writes (`a` of `a[i].yz`)."""
+    while isinstance(e, (ast.Field, ast.Index)):
+        e = e.base
+    return e
+
+
 def written_globals(program) -> set:
     """ids of the global symbols some function assigns, increments or passes as out."""
     out = set()
-
-    def root(e):
-        while isinstance(e, (ast.Field, ast.Index)):
-            e = e.base
-        return e
+    root = lvalue_root
 
     for f in program.functions.values():
         for n in ast.walk(f.body):

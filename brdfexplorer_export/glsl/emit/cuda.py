@@ -39,7 +39,8 @@ from ..builtins import BUILTINS
 from ..compile import LOOP_CAP
 from ..errors import GLSLError
 from ..fold import value as constant_value
-from .base import P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run, written_globals
+from .base import (P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run, lvalue_root,
+                   written_globals)
 from .cuda_header import ELEM, HEADER_NAMES, INT_HELPERS, header, mat, vec
 
 NAMESPACE = "brdfx_shader"
@@ -101,12 +102,6 @@ class _Temp:
         self.name = name
 
 
-def _root(e):
-    while isinstance(e, (ast.Field, ast.Index)):
-        e = e.base
-    return e
-
-
 def _clone(e, **fields):
     """A copy of node e with some fields replaced (nodes have __slots__ only)."""
     n = object.__new__(type(e))
@@ -141,7 +136,7 @@ class CudaPrinter(Printer):
         self._globals = frozenset(id(s) for s in program.globals)
         self._rw_memo = {}
         self._ntemps = 0
-        self._temps = []                   # keeps the temporaries' symbols alive
+        self._temps = []                   # keeps temporaries and clones alive
 
     def loop_guard(self):
         if self.loop_cap is None:
@@ -158,9 +153,9 @@ class CudaPrinter(Printer):
                 if isinstance(n, ast.Name):
                     reads.add(id(n.sym))
                 elif isinstance(n, ast.Assign):
-                    writes.add(id(_root(n.target).sym))
+                    writes.add(id(lvalue_root(n.target).sym))
                 elif isinstance(n, (ast.Unary, ast.Postfix)) and n.op in ("++", "--"):
-                    writes.add(id(_root(n.operand).sym))
+                    writes.add(id(lvalue_root(n.operand).sym))
                 elif isinstance(n, ast.Call):
                     t = n.target
                     if isinstance(t, ast.FunctionDef):
@@ -169,7 +164,7 @@ class CudaPrinter(Printer):
                         reads |= self._globals
                     else:
                         outs = [n.args[i] for i in t.outs]
-                    writes |= {id(_root(a).sym) for a in outs}
+                    writes |= {id(lvalue_root(a).sym) for a in outs}
             self._rw_memo[key] = (reads, writes)
         return self._rw_memo[key]
 
@@ -210,7 +205,9 @@ class CudaPrinter(Printer):
         for i in order:
             name, temps[i] = self._temp(operands[i])
             decls.append(f"auto {name} = {self.expr(operands[i], P_ASSIGN)}; ")
-        return f"[&]() {{ {''.join(decls)}return {self.expr(rebuild(temps), P_ASSIGN)}; }}()"
+        node = rebuild(temps)
+        self._temps.append(node)   # alive while printing: _rw_memo is keyed by id
+        return f"[&]() {{ {''.join(decls)}return {self.expr(node, P_ASSIGN)}; }}()"
 
     # ------------------------------------------------------------ types
     def type_name(self, t) -> str:
