@@ -188,6 +188,11 @@ def test_translate_command(tmp_path):
     assert main(["translate", src, "--to", "glsles", "-o", str(mine)]) == 2
     assert mine.read_text() == "int main() {}\n"
     assert main(["translate", src, "--to", "glsles", "--host", "-o", str(out)]) == 2
+    brdf_copy = tmp_path / "copy.brdf"
+    brdf_copy.write_text(open(src).read())
+    assert main(["translate", str(brdf_copy), "--to", "cuda", "-o", str(brdf_copy),
+                 "--force"]) == 2
+    assert brdf_copy.read_text() == open(src).read()
     assert main(["translate", src, "--to", "glsles", "-o", str(mine), "--force"]) == 0
     assert mine.read_text().startswith("#version 300 es\n")
 

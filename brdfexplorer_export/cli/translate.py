@@ -34,6 +34,9 @@ def add_commands(sub) -> None:
 def run_translate(args) -> int:
     if args.host and args.to != "cuda":
         raise BrdfxError("--host is for --to cuda (plain C++17)")
+    if args.output != outputs.STDOUT and os.path.exists(args.output) \
+            and os.path.samefile(args.output, args.file):
+        raise BrdfxError("is the input file; give another -o", args.output)
     outputs.resolve(args.output, args.force)      # before the work
     text = emit.translate(args.file, args.to, host=args.host)
     mark = (f"// written by {outputs.GENERATOR}: brdfx translate "
