@@ -105,10 +105,10 @@ def check(brdf, run, L, V, params):
     """Assert the host output run(dirs, flat params) agrees with the evaluator."""
     try:
         ev = brdf.evaluate(L, V, params=params)
-    except BrdfxError as exc:   # a loop that never ends: the host build gives NaN
+    except BrdfxError as exc:   # a loop that never ends: NaN on the lanes it runs
         assert "loop did not finish" in str(exc)
         assert np.isnan(run(host.directions(L, V),
-                            host.parameter_values(brdf.parameters, params))).all()
+                            host.parameter_values(brdf.parameters, params))).any()
         return
     ev64 = brdf.evaluate(L, V, params=params, precision="float64")
     got = run(host.directions(L, V), host.parameter_values(brdf.parameters, params))

@@ -141,6 +141,10 @@ class Printer:
                 self._declare_local(p.sym)
         head = self.function_head(f)
         body = "".join(self.stmt(s, 1) for s in f.body.stmts)
+        zero = self.default_init(f.ret) if f.ret.base != "void" else None
+        if zero is not None and not (f.body.stmts and isinstance(f.body.stmts[-1], ast.Return)):
+            # a non-void function that runs off its end returns zeros, as the evaluator's
+            body += f"{self.indent_unit}return {zero};\n"
         return f"{head}\n{{\n{body}}}\n"
 
     # ------------------------------------------------------------ statements
