@@ -15,6 +15,8 @@ import numpy as np
 
 from ..brdf.file import BrdfFile, load_file
 from ..errors import BrdfxError
+from ..glsl import work
+from . import sigint
 
 
 class GLUnavailable(RuntimeError):
@@ -95,12 +97,14 @@ def _compile_error(bf: BrdfFile, log: str, first_line: int) -> BrdfxError:
 class GLProgram:
     """A compiled .brdf snippet with evaluate(L, V, N, X, Y, params) on the GL device."""
 
-    def __init__(self, bf: BrdfFile):
+    def __init__(self, bf: BrdfFile, max_work: int | None = None):
         self.file = bf
+        work.check_file(bf, max_work)   # Mesa cannot be stopped once it compiles
         ctx = context()
         source, first_line = wrapper_source(bf)
         try:
-            self.program = ctx.program(vertex_shader=source, varyings=["brdfx_out"])
+            with sigint.ends_process():
+                self.program = ctx.program(vertex_shader=source, varyings=["brdfx_out"])
         except Exception as exc:
             raise _compile_error(bf, str(exc), first_line) from None
         self.source = source

@@ -70,7 +70,9 @@ def main(argv=None) -> int:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
             return int(exc.code or 0)
-        return int(args.func(args) or 0)
+        from ..glsl import work
+        with work.limit(getattr(args, "max_work", None)):   # --max-work, where offered
+            return int(args.func(args) or 0)
     except BrdfxError as exc:
         print(f"brdfx: error: {exc}", file=sys.stderr)
         return 2

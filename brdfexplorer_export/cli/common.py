@@ -16,11 +16,26 @@ import time
 from .. import outputs
 from ..backends import BACKEND_HELP, BACKENDS
 from ..errors import BrdfxError
+from ..glsl.compile import MAX_WORK
 
 
 def add_backend(p) -> None:
     p.add_argument("--backend", choices=BACKENDS, default="numpy",
                    help=f"evaluator: {BACKEND_HELP}")
+    p.add_argument("--max-work", type=positive_int, default=None, metavar="N",
+                   help="work budget: operations one sample may run (default "
+                   f"{MAX_WORK}; gl: estimated before compiling)")
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an int >= 1 (1e9 style accepted when it is a whole number)."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(x) and x >= 1 and x == int(x)):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a whole number >= 1")
+    return int(x)
 
 
 def add_param(p, what: str = "set a parameter in every file that has it") -> None:

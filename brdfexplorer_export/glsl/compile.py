@@ -27,6 +27,12 @@ from .ops import lanes, stack
 from .types import VOID, dtype_of
 
 LOOP_CAP = 1 << 16   # iterations of one loop in one run before it counts as endless
+# Operations one sample may run (lane-operations per lane): each loop iteration and each
+# call of a user function charges the nodes of its own body (nested loops and calls
+# charge themselves) to the chunk's Budget. 10^6 is about a second of Python time on
+# one lane, and over 1000 times what the heaviest file of brdfs/, the test corpus or
+# BRDF Explorer's 40 runs (822). work.py: the default in force, the static estimate.
+MAX_WORK = 10 ** 6
 
 
 class LoopCapError(Exception):
@@ -35,10 +41,31 @@ class LoopCapError(Exception):
         self.pos, self.cap = pos, cap
 
 
-class Frame:
-    __slots__ = ("v", "g", "mask", "ret", "loops", "n", "empty")
+class WorkBudgetError(Exception):
+    """The work budget ran out; pos is the loop or function that was charging."""
 
-    def __init__(self, n, g=None, mask=None, nslots=0):
+    def __init__(self, pos, budget):
+        super().__init__(pos)
+        self.pos, self.budget = pos, budget
+
+
+class Budget:
+    """Operations left to one chunk of lanes (shared by all its frames)."""
+    __slots__ = ("left", "total")
+
+    def __init__(self, total):
+        self.left = self.total = total
+
+    def charge(self, cost, pos):
+        self.left -= cost
+        if self.left < 0:
+            raise WorkBudgetError(pos, self.total)
+
+
+class Frame:
+    __slots__ = ("v", "g", "mask", "ret", "loops", "n", "empty", "budget")
+
+    def __init__(self, n, g=None, mask=None, nslots=0, budget=MAX_WORK):
         self.v = [None] * nslots
         self.g = g if g is not None else []
         self.mask = mask
@@ -46,6 +73,7 @@ class Frame:
         self.loops = []
         self.n = n
         self.empty = np.zeros(n, dtype=bool)
+        self.budget = Budget(budget)
 
 
 def _union(a, b):
@@ -54,11 +82,6 @@ def _union(a, b):
         return None
     r = a | b
     return None if r.all() else r
-
-
-def _contains_ctl(stmt):
-    return any(isinstance(n, (ast.Return, ast.Break, ast.Continue))
-               for n in ast.walk(stmt))
 
 
 CHAIN = 8   # binary chains at least this long run as one loop, not nested closures
@@ -77,6 +100,8 @@ class Compiler:
         self.folder = Folder(self.fd)
         self.scopes = []     # per open block: the symbols declared in it
         self.narrowed = 0    # inside && || ?: operands that run on some lanes only
+        self.ctl = 0         # return/break/continue statements compiled so far
+        self.cost = [0]      # nodes compiled, per open loop body or function body
 
     # ------------------------------------------------------------ helpers
     def dtype(self, t):
@@ -95,6 +120,7 @@ class Compiler:
 
     # ------------------------------------------------------------ expressions
     def expr(self, e):
+        self.cost[-1] += 1
         if e.const:
             v = self.folded(e)
             return lambda fr: v
@@ -450,8 +476,11 @@ class Compiler:
     def block(self, stmts, declared=()):
         """The statements of one scope (declared: symbols it starts with)."""
         self.scopes.append(set(declared))
+        fns = []
         try:
-            fns = [(self.stmt(s), _contains_ctl(s)) for s in stmts]
+            for s in stmts:
+                ctl = self.ctl
+                fns.append((self.stmt(s), self.ctl != ctl))
         finally:
             self.scopes.pop()
         fns = [(f, c) for f, c in fns if f is not None]
@@ -471,6 +500,7 @@ class Compiler:
         return self.block(s.stmts) if isinstance(s, ast.Block) else self.block([s])
 
     def stmt(self, s):
+        self.cost[-1] += 1
         return getattr(self, "s_" + type(s).__name__)(s)
 
     def s_Empty(self, s):
@@ -540,9 +570,15 @@ class Compiler:
             fr.mask = _union(mt, me)
         return run_if
 
-    def _loop(self, s, init, cond, step, body, test_first):
+    def _loop(self, s, init, parts, test_first):
+        """parts() compiles (cond, step, body); their nodes are charged per iteration."""
         cap = self.loop_cap
         pos = s.pos
+        self.cost.append(0)
+        try:
+            cond, step, body = parts()
+        finally:
+            cost = self.cost.pop()
 
         def run_loop(fr):
             if init is not None:
@@ -552,6 +588,7 @@ class Compiler:
             exited = fr.empty
             it = 0
             first = True
+            budget = fr.budget
             while True:
                 if cond is not None and (test_first or not first):
                     m = fr.mask
@@ -573,6 +610,7 @@ class Compiler:
                     if it > cap:
                         raise LoopCapError(pos, cap)
                 first = False
+                budget.charge(cost, pos)   # the pass about to run (the final test is free)
                 body(fr)
                 cont = entry[1]
                 entry[1] = fr.empty
@@ -594,27 +632,31 @@ class Compiler:
         self.scopes.append(set())   # the loop's own scope: the init's variables
         try:
             init = self.stmt(s.init) if s.init is not None else None
-            cond = self.expr(s.cond) if s.cond is not None else None
-            step = self.expr(s.step) if s.step is not None else None
-            return self._loop(s, init, cond, step, self.body(s.body), True)
+            return self._loop(s, init, lambda: (
+                self.expr(s.cond) if s.cond is not None else None,
+                self.expr(s.step) if s.step is not None else None,
+                self.body(s.body)), True)
         finally:
             self.scopes.pop()
 
     def s_While(self, s):
         self.scopes.append(set())
         try:
-            return self._loop(s, None, self.expr(s.cond), None, self.body(s.body), True)
+            return self._loop(s, None, lambda: (self.expr(s.cond), None, self.body(s.body)),
+                              True)
         finally:
             self.scopes.pop()
 
     def s_DoWhile(self, s):
         self.scopes.append(set())
         try:
-            return self._loop(s, None, self.expr(s.cond), None, self.body(s.body), False)
+            return self._loop(s, None, lambda: (self.expr(s.cond), None, self.body(s.body)),
+                              False)
         finally:
             self.scopes.pop()
 
     def s_Break(self, s):
+        self.ctl += 1
         def brk(fr):
             e = fr.loops[-1]
             e[0] = _union(e[0], fr.mask)
@@ -622,6 +664,7 @@ class Compiler:
         return brk
 
     def s_Continue(self, s):
+        self.ctl += 1
         def cont(fr):
             e = fr.loops[-1]
             e[1] = _union(e[1], fr.mask)
@@ -629,6 +672,7 @@ class Compiler:
         return cont
 
     def s_Return(self, s):
+        self.ctl += 1
         v = self.expr(s.value) if s.value is not None else None
 
         def ret(fr):
@@ -646,22 +690,26 @@ class Compiler:
             return self.funcs[f.key]
         outer = self.scopes, self.narrowed   # compiled from a call site: set aside
         self.scopes, self.narrowed = [], 0
+        self.cost.append(1)
         try:
             body = self.block(f.body.stmts, [p.sym for p in f.params if p.sym])
         finally:
             self.scopes, self.narrowed = outer
+            cost = self.cost.pop()
+        pos = f.pos
         nslots = f.nslots
         pslots = [p.sym.slot if p.sym is not None else None for p in f.params]
         empty_body = body is None
 
         def run(fr, args):
+            fr.budget.charge(cost, pos)
             nf = Frame.__new__(Frame)
             nf.v = [None] * nslots
             for slot, a in zip(pslots, args):
                 if slot is not None:
                     nf.v[slot] = a
             nf.g, nf.mask, nf.ret, nf.loops = fr.g, fr.mask, None, []
-            nf.n, nf.empty = fr.n, fr.empty
+            nf.n, nf.empty, nf.budget = fr.n, fr.empty, fr.budget
             if not empty_body:
                 body(nf)
             return nf

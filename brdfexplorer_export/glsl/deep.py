@@ -9,10 +9,14 @@ recursion, it calls fn again, once, in a worker thread with a large stack and a
 recursion limit sized for parser.MAX_NESTING levels. The stages are pure functions
 of their inputs (a fresh parse, a fresh compiler, a fresh evaluation), so the second
 call gives what the first would have. The recursion limit is the interpreter's, so it
-is raised only while the worker runs, and put back after.
+is raised only while the worker runs, and put back after it has stopped: an interrupt
+(Ctrl-C) in the waiting thread is raised in the worker too, which unwinds, and then the
+interrupt goes on (putting the limit back under a worker still 100,000 frames deep
+would end the interpreter with a fatal stack-overflow error).
 """
 from __future__ import annotations
 
+import ctypes
 import sys
 import threading
 
@@ -56,9 +60,24 @@ def _in_worker(fn, args):
                 worker.start()
             finally:
                 threading.stack_size(old_stack)
-            worker.join()
+            _join(worker)
         finally:
             sys.setrecursionlimit(old_limit)
     if "error" in box:
         raise box["error"]
     return box["value"]
+
+
+def _join(worker):
+    """worker.join(); an interrupt meanwhile stops the worker first, then goes on."""
+    interrupt = None
+    while True:
+        try:
+            worker.join()
+            break
+        except KeyboardInterrupt as exc:   # raised in the worker at its next step
+            interrupt = interrupt or exc
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(worker.ident),
+                                                       ctypes.py_object(KeyboardInterrupt))
+    if interrupt is not None:
+        raise interrupt

@@ -18,7 +18,7 @@ import numpy as np
 from ..brdf.file import BrdfFile, Parameter, load_file, loads_file
 from ..errors import BrdfxError
 from . import compile as _compile
-from . import deep
+from . import deep, work
 from .errors import GLSLError
 from .parser import parse_tokens
 from .resolve import Entry, resolve
@@ -139,24 +139,30 @@ class BRDF:
 
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32", chunk=CHUNK, loop_cap=_compile.LOOP_CAP,
-                 instrument=None):
+                 instrument=None, max_work=None):
         """BRDF(L, V, N, X, Y) for direction arrays shaped (..., 3); returns (..., 3).
 
         precision: "float32" (what GPUs compute) or "float64" (analysis). chunk: lanes
         per pass. loop_cap: iterations after which a loop raises BrdfxError.
+        max_work: operations per sample (lane-operations per lane) before the
+        evaluation is refused; default work.current(), see work.py.
         instrument: None, or a factory of compile.Compiler's analysis hook (the
         tests' rounding-error model), for analysis runs.
         """
         if not isinstance(chunk, int) or chunk < 1:
             raise BrdfxError(f"chunk must be a positive int, not {chunk!r}")
+        max_work = work.current(max_work)
+        if not isinstance(max_work, int) or max_work < 1:
+            raise BrdfxError(f"max_work must be a positive int, not {max_work!r}")
         try:
             return deep.run(self._evaluate, L, V, N, X, Y, params, precision, chunk,
-                            loop_cap, instrument)
+                            loop_cap, instrument, max_work)
         except MemoryError:
             raise BrdfxError(f"out of memory evaluating {self.path or 'the shader'} "
                              f"(use a smaller chunk than {chunk})") from None
 
-    def _evaluate(self, L, V, N, X, Y, params, precision, chunk, loop_cap, instrument):
+    def _evaluate(self, L, V, N, X, Y, params, precision, chunk, loop_cap, instrument,
+                  max_work):
         entry, inits = self.compiled(precision, loop_cap, instrument)
         dtype = PRECISIONS[precision]
         uni = self.uniform_values(params, dtype)
@@ -188,7 +194,7 @@ class BRDF:
                 stop = min(start + chunk, count)
                 n = stop - start
                 g = [None] * nglobals
-                fr = _compile.Frame(n, g)
+                fr = _compile.Frame(n, g, budget=max_work)
                 for slot, v in uniform_slots:
                     g[slot] = v
                 for slot, f, zero in inits:   # the snippet's own globals, in order
@@ -201,10 +207,17 @@ class BRDF:
                     raise self.error(f"loop did not finish within {exc.cap} iterations "
                                      "(GLSL loops must end; raise loop_cap if it is "
                                      "meant to run longer)", exc.pos) from None
+                except _compile.WorkBudgetError as exc:
+                    raise self.error(work_message(exc.budget), exc.pos) from None
                 if r is None:
                     r = np.zeros((3, 1), dtype=dtype)
                 out[start:stop] = np.broadcast_to(r, (3, n)).T
         return out.reshape(shape)
+
+
+def work_message(budget: int) -> str:
+    return (f"the shader runs more than {budget} operations per sample, the work "
+            "budget (raise it with --max-work or max_work=)")
 
 
 def from_file(bf: BrdfFile) -> BRDF:
