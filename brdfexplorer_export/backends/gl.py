@@ -15,7 +15,7 @@ import numpy as np
 
 from ..brdf.file import BrdfFile, load_file
 from ..errors import BrdfxError
-from ..glsl import work
+from ..glsl.program import check_work
 from . import sigint
 
 
@@ -99,7 +99,7 @@ class GLProgram:
 
     def __init__(self, bf: BrdfFile, max_work: int | None = None):
         self.file = bf
-        work.check_file(bf, max_work)   # Mesa cannot be stopped once it compiles
+        check_work(bf, max_work)   # Mesa cannot be stopped once it compiles
         ctx = context()
         source, first_line = wrapper_source(bf)
         try:

@@ -220,6 +220,23 @@ def work_message(budget: int) -> str:
             "budget (raise it with --max-work or max_work=)")
 
 
+def check_work(bf, max_work: int | None = None) -> int | None:
+    """Refuse a BrdfFile whose estimate exceeds the budget (a BrdfxError at its BRDF
+    function); the estimate, or None where the evaluator cannot read the shader."""
+    try:
+        brdf = from_file(bf)
+    except BrdfxError:
+        return None   # a feature the evaluator lacks: the compiler says what it thinks
+    budget = work.current(max_work)
+    n = work.estimate(brdf)
+    if n > budget:
+        raise brdf.error(f"the shader would run about {n:.3g} operations per sample "
+                         f"(estimated before compiling), over the work budget of "
+                         f"{budget} (raise it with --max-work or max_work=)",
+                         brdf.program.entry.pos)
+    return n
+
+
 def from_file(bf: BrdfFile) -> BRDF:
     return BRDF(bf)
 

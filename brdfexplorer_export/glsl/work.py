@@ -5,7 +5,7 @@ function with the operations of its own body; an evaluation that runs more than
 `max_work` operations per sample (compile.MAX_WORK unless the caller or `--max-work`
 says otherwise) stops with a located error. A real GLSL compiler cannot be stopped
 once started (Mesa inlines every call and may unroll every loop), so the GL backend
-asks estimate() first: the same count, made from the resolved tree before compiling.
+asks estimate() first (program.check_work): the same count, made from the resolved tree before compiling.
 Rules of the estimate: every call costs its callee's body (counted once per function,
 so 40 functions calling the previous twice cost 2^40 without taking 2^40 steps); a
 `for (int i = A; i < B; i += C)` loop (< <= > >=, ++ -- += -=, constant A B C, the
@@ -21,7 +21,6 @@ import contextvars
 import math
 from collections import Counter
 
-from ..errors import BrdfxError
 from . import ast, deep, fold
 from .compile import MAX_WORK
 
@@ -49,24 +48,6 @@ def estimate(program) -> int:
     prog = getattr(program, "program", program)
     est = _Estimator(prog)
     return deep.run(est.function, prog.entry)
-
-
-def check_file(bf, max_work: int | None = None) -> int | None:
-    """Refuse a BrdfFile whose estimate exceeds the budget (a BrdfxError at its BRDF
-    function); the estimate, or None where the evaluator cannot read the shader."""
-    from .program import from_file
-    try:
-        brdf = from_file(bf)
-    except BrdfxError:
-        return None   # a feature the evaluator lacks: the compiler says what it thinks
-    budget = current(max_work)
-    n = estimate(brdf)
-    if n > budget:
-        raise brdf.error(f"the shader would run about {n:.3g} operations per sample "
-                         f"(estimated before compiling), over the work budget of "
-                         f"{budget} (raise it with --max-work or max_work=)",
-                         brdf.program.entry.pos)
-    return n
 
 
 class _Estimator:
