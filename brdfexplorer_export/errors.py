@@ -26,6 +26,8 @@ class BrdfxError(Exception):
         return self
 
     def __str__(self) -> str:
+        if self.file is None and self.line is None:
+            return self.message   # an option or a call, not a place in a file
         where = [self.file or "<input>"]
         if self.line is not None:
             where.append(str(self.line))

@@ -1,6 +1,7 @@
 """The loader's two size limits (documented in glsl/parser.py and glsl/tokens.py): a
 file of any size is loaded or refused within the time bound, with an error naming
-the limit; shaders of the size Mesa users write load."""
+the limit; shaders of the size Mesa users write load. Bounds are CPU time
+(time.process_time), so a loaded machine passes."""
 import time
 
 import numpy as np
@@ -18,10 +19,10 @@ def shader(expr: str) -> str:
 
 
 def timed_refusal(text, match):
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     with pytest.raises(BrdfxError, match=match) as info:
         loads(text, "big.brdf")
-    assert time.perf_counter() - t0 < BOUND_S
+    assert time.process_time() - t0 < BOUND_S
     assert str(info.value).startswith("big.brdf:8:")     # located in the file
     return info.value
 
@@ -45,7 +46,7 @@ def test_a_megabyte_table_loads_in_time():
     text = shader("T[int(n)]").replace(
         "vec3 BRDF", f"const float T[90000] = float[90000]({values});\nvec3 BRDF")
     assert len(text) > 900_000
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     prog = loads(text)
-    assert time.perf_counter() - t0 < BOUND_S
+    assert time.process_time() - t0 < BOUND_S
     assert np.allclose(prog.evaluate([0, 0, 1], [0, 0, 1], params={"n": 7.0}), 0.007)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 
 from ..errors import BrdfxError
@@ -110,11 +111,17 @@ class BrdfFile:
 
 # ---------------------------------------------------------------- reading
 
+# what C++'s `>>` reads whole as a float (Python's float() also takes `1_0` as 10);
+# inf and nan pass here to be refused as not finite
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)\Z",
+                     re.I)
+
+
 def _float_token(tok: str, what: str, path, line_no: int, col: int) -> float:
-    try:
-        value = float(tok)
-    except ValueError:
-        raise BrdfxError(f"{what}: {tok!r} is not a number", path, line_no, col) from None
+    if not _NUMBER.match(tok):
+        raise BrdfxError(f"{what}: syntax error: {tok!r} is not a number", path, line_no,
+                         col)
+    value = float(tok)
     if not math.isfinite(value):
         raise BrdfxError(f"{what}: {tok!r} is not finite", path, line_no, col)
     return value
@@ -135,9 +142,9 @@ def _parse_parameter(raw: str, path, line_no: int) -> Parameter:
         raise BrdfxError(f"unexpected text {tokens[counts[kind]][0]!r} after {kind} "
                          "parameter", path, line_no, tokens[counts[kind]][1])
     name, ncol = tokens[1]
-    if not _IDENT.match(name):
-        raise BrdfxError(f"parameter name {name!r} is not a GLSL identifier",
-                         path, line_no, ncol)
+    problem = name_problem(name)
+    if problem:
+        raise BrdfxError(problem, path, line_no, ncol)
     if kind == "bool":
         tok, col = tokens[2]
         if tok not in ("0", "1"):
@@ -148,7 +155,38 @@ def _parse_parameter(raw: str, path, line_no: int) -> Parameter:
     if kind == "color":
         return Parameter("color", name, tuple(values), line=line_no)
     lo, hi, default = values
+    if lo > hi:
+        raise BrdfxError(f"float {name}: minimum {tokens[2][0]} is above maximum "
+                         f"{tokens[3][0]} (no slider has that range)", path, line_no,
+                         tokens[2][1])
+    if not lo <= default <= hi:
+        message = (f"{path or '<input>'}:{line_no}:{tokens[4][1]}: float {name}: default "
+                   f"{tokens[4][0]} is outside [{tokens[2][0]}, {tokens[3][0]}]; BRDF "
+                   "Explorer's slider clamps it")
+        if message not in _WARNED:   # once, however often the file is read
+            _WARNED.add(message)
+            warnings.warn(message, OutOfRangeDefault, stacklevel=2)
     return Parameter("float", name, default, lo, hi, line=line_no)
+
+
+_WARNED: set[str] = set()
+
+
+class OutOfRangeDefault(UserWarning):
+    """A float parameter's default lies outside its slider's range (loaded, said once)."""
+
+
+def name_problem(name: str) -> str | None:
+    """Why name cannot be a parameter (BRDF Explorer declares one uniform per
+    parameter in its templates), or None."""
+    if not _IDENT.match(name or ""):
+        return f"parameter name {name!r} is not a GLSL identifier"
+    if name in TEMPLATE_NAMES:
+        return (f"parameter name {name!r} collides with a name BRDF Explorer's shader "
+                "templates declare")
+    if name in GLSL_RESERVED or name.startswith("gl_") or "__" in name:
+        return f"parameter name {name!r} is reserved in GLSL"
+    return None
 
 
 def loads_file(text: str, path: str | None = None) -> BrdfFile:
@@ -239,13 +277,9 @@ def format_number(x: float) -> str:
 def validate_parameter(p: Parameter) -> None:
     if p.kind not in KINDS:
         raise BrdfxError(f"parameter {p.name!r}: unknown kind {p.kind!r}")
-    if not _IDENT.match(p.name or ""):
-        raise BrdfxError(f"parameter name {p.name!r} is not a GLSL identifier")
-    if p.name in TEMPLATE_NAMES:
-        raise BrdfxError(f"parameter name {p.name!r} collides with a name BRDF Explorer's "
-                         "shader templates declare")
-    if p.name in GLSL_RESERVED or p.name.startswith("gl_") or "__" in p.name:
-        raise BrdfxError(f"parameter name {p.name!r} is reserved in GLSL")
+    problem = name_problem(p.name)
+    if problem:
+        raise BrdfxError(problem)
     if p.kind == "float":
         vals = (p.min, p.max, p.default)
         if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in vals):

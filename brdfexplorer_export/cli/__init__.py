@@ -60,11 +60,16 @@ def run_demo(args) -> int:
     return 0
 
 
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"brdfx: warning: {message}\n"   # the message names its file and line
+
+
 def main(argv=None) -> int:
     try:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
         warnings.simplefilter("ignore", RuntimeWarning)
+        warnings.formatwarning = _one_line_warning
         parser = build_parser()
         try:
             args = parser.parse_args(argv)

@@ -158,8 +158,8 @@ class BRDF:
             return deep.run(self._evaluate, L, V, N, X, Y, params, precision, chunk,
                             loop_cap, instrument, max_work)
         except MemoryError:
-            raise BrdfxError(f"out of memory evaluating {self.path or 'the shader'} "
-                             f"(use a smaller chunk than {chunk})") from None
+            raise BrdfxError(f"out of memory evaluating the shader (use a smaller chunk "
+                             f"than {chunk})", self.path) from None
 
     def _evaluate(self, L, V, N, X, Y, params, precision, chunk, loop_cap, instrument,
                   max_work):
@@ -171,15 +171,17 @@ class BRDF:
             try:
                 a = np.asarray(a, dtype=dtype)
             except (ValueError, TypeError):
-                raise BrdfxError(f"{name} must be an array of 3-vectors") from None
+                raise BrdfxError(f"{name} must be an array of 3-vectors", self.path) \
+                    from None
             if a.ndim == 0 or a.shape[-1] != 3:
-                raise BrdfxError(f"{name} must have shape (..., 3), not {a.shape}")
+                raise BrdfxError(f"{name} must have shape (..., 3), not {a.shape}",
+                                 self.path)
             inputs.append(a)
         try:
             shape = np.broadcast_shapes(*(a.shape for a in inputs))
         except ValueError:
             raise BrdfxError("L, V, N, X, Y shapes do not broadcast: "
-                             + ", ".join(str(a.shape) for a in inputs)) from None
+                             + ", ".join(str(a.shape) for a in inputs), self.path) from None
         count = int(np.prod(shape[:-1]))
         flat = [a.reshape(3, 1) if a.size == 3 else
                 np.broadcast_to(a, shape).reshape(count, 3) for a in inputs]
