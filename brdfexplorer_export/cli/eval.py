@@ -10,7 +10,8 @@ from ..backends import open_program
 from ..brdf import params as P
 from ..brdf.file import load_file
 from ..errors import BrdfxError
-from .common import add_backend, add_force, add_json, add_param, check_precision, finite
+from .common import (add_backend, add_force, add_json, add_param, check_precision, finite,
+                     positive_int)
 
 
 def add_commands(sub) -> None:
@@ -29,6 +30,9 @@ def add_commands(sub) -> None:
     add_param(p, "set a parameter")
     p.add_argument("--samples", default="plane", metavar="plane|hemisphere:N",
                    help="which V directions (default plane)")
+    p.add_argument("--max-samples", type=positive_int, default=MAX_SAMPLES, metavar="N",
+                   help=f"refuse hemisphere:N above N (default {MAX_SAMPLES}: about "
+                   "1 GB of memory and 165 MB of JSON)")
     fmt = p.add_mutually_exclusive_group()
     add_json(fmt, "the samples")
     fmt.add_argument("--csv", action="store_true", help="write CSV (the default is a "
@@ -43,7 +47,12 @@ def add_commands(sub) -> None:
     p.set_defaults(func=run_eval)
 
 
-def sample_directions(spec, theta_in, phi_in):
+# about 1 KB of memory per sample while the table is built (1 GB RSS and a 165 MB
+# JSON file at 10^6 samples, measured); refused up front beyond --max-samples
+MAX_SAMPLES = 10 ** 6
+
+
+def sample_directions(spec, theta_in, phi_in, max_samples=MAX_SAMPLES):
     """(L, V, angles): L is BRDF Explorer's incident direction; V per --samples."""
     ti, pi = math.radians(theta_in), math.radians(phi_in)
     L = np.array([math.sin(ti) * math.cos(pi), math.sin(ti) * math.sin(pi), math.cos(ti)])
@@ -57,9 +66,12 @@ def sample_directions(spec, theta_in, phi_in):
         n = int(count)
     except ValueError:
         n = 0
-    if kind != "hemisphere" or n < 1 or n > 10 ** 7:
-        raise BrdfxError(f"--samples must be 'plane' or 'hemisphere:N' with 1 <= N <= 10^7, "
+    if kind != "hemisphere" or n < 1:
+        raise BrdfxError(f"--samples must be 'plane' or 'hemisphere:N' with N >= 1, "
                          f"got {spec!r}")
+    if n > max_samples:
+        raise BrdfxError(f"--samples {spec}: more than {max_samples} samples, the limit "
+                         "(about 1 KB of memory each; raise it with --max-samples)")
     k = np.arange(n) + 0.5
     z = 1.0 - k / n
     r = np.sqrt(np.maximum(0.0, 1.0 - z * z))
@@ -78,10 +90,11 @@ def run_eval(args) -> int:
         out = args.json
     if out is not None:
         outputs.resolve(out, args.force)
+    L, V, cols = sample_directions(args.samples, args.theta_in, args.phi_in,
+                                   args.max_samples)   # before any work: it may refuse
     brdf = open_program(args.file, args.backend)
     bf = load_file(args.file)
     params = P.settings_for([bf], P.parse_assignments(args.param))[0]
-    L, V, cols = sample_directions(args.samples, args.theta_in, args.phi_in)
     values = brdf.evaluate(L, V, params=params, precision=args.precision)
     names = list(cols)
     data = np.column_stack([cols[c] for c in names] + [V, values])

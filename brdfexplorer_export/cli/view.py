@@ -27,12 +27,14 @@ def add_commands(sub) -> None:
                    help="open the page in the default browser (file:// URL)")
     p.add_argument("--force", action="store_true",
                    help="overwrite OUT.html even if brdfx did not write it")
+    p.add_argument("--max-page-mb", type=float, default=64.0, metavar="MB",
+                   help="refuse a page larger than MB megabytes (default 64)")
     p.set_defaults(func=run_view)
 
 
 def run_view(args) -> int:
     from ..views.web import write_view
-    path = write_view(args.files, args.html, args.force)
+    path = write_view(args.files, args.html, args.force, max_mb=args.max_page_mb)
     url = pathlib.Path(os.path.abspath(path)).as_uri()
     print(f"wrote {path} ({len(args.files)} files); open {url}")
     if args.open and not webbrowser.open(url):

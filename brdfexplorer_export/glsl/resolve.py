@@ -55,6 +55,13 @@ class Program:
         self.entry = None                     # the BRDF FunctionDef
 
 
+# Array elements a shader may declare in all (written sizes; an initializer's size is
+# bounded by the token limit): the evaluator keeps every element per lane, and printed
+# shaders (the page, the CUDA source) spell each zero out. The 90000-entry table of
+# the loader tests fits; a GPU's local memory holds far less.
+MAX_ARRAY_ELEMENTS = 1 << 17
+
+
 class Resolver:
     def __init__(self, uniforms, entry: Entry):
         """uniforms: (name, Type) of the file's parameters, in order; entry: the
@@ -67,6 +74,7 @@ class Resolver:
         self.calls = []                       # every Call to a user function
         self.fn = None                        # FunctionDef being resolved
         self.loop_depth = 0
+        self.array_elements = 0
         for name, t in uniforms:
             self._declare_global(name, t, None, "uniform")
 
@@ -126,6 +134,10 @@ class Resolver:
         n = _const_int(s)
         if n is None or n <= 0:
             self.err(s.pos, "array size must be a positive constant integer")
+        self.array_elements += n
+        if self.array_elements > MAX_ARRAY_ELEMENTS:
+            self.err(s.pos, f"the shader's arrays hold more than {MAX_ARRAY_ELEMENTS} "
+                     "elements in all, the evaluator's limit (each is kept per lane)")
         return Type(t.base, t.shape, n)
 
     # ------------------------------------------------------------ top level

@@ -28,6 +28,15 @@ class EmitError(Exception):
         self.pos = pos
 
 
+# Indentation stops growing here, so printed size stays linear in the nesting (3000
+# nested loops once printed 253 MB of spaces).
+MAX_INDENT = 16
+
+
+def indent(unit: str, depth: int) -> str:
+    return unit * min(depth, MAX_INDENT)
+
+
 class Printer:
     indent_unit = "    "
     reserved: frozenset = frozenset()
@@ -128,7 +137,7 @@ class Printer:
 
     # ------------------------------------------------------------ statements
     def stmt(self, s, depth: int) -> str:
-        pad = self.indent_unit * depth
+        pad = indent(self.indent_unit, depth)
         return getattr(self, "s_" + type(s).__name__)(s, depth, pad)
 
     def s_Empty(self, s, depth, pad):
@@ -155,7 +164,7 @@ class Printer:
 
     def _sub(self, s, depth):
         """A branch or loop body, always braced."""
-        pad = self.indent_unit * depth
+        pad = indent(self.indent_unit, depth)
         stmts = s.stmts if isinstance(s, ast.Block) else [s]
         inner = "".join(self.stmt(x, depth + 1) for x in stmts)
         return f"{{\n{inner}{pad}}}"

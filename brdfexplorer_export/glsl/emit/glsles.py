@@ -39,6 +39,7 @@ from .. import ast, deep
 from ..errors import GLSLError
 from ..compile import LOOP_CAP
 from ..types import Type
+from .base import indent
 
 HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
 STEPS = "brdfx_steps"
@@ -131,7 +132,7 @@ class Printer:
 
     # ------------------------------------------------------------ output
     def line(self, text: str) -> None:
-        self.lines.append("    " * self.depth + text)
+        self.lines.append(indent("    ", self.depth) + text)
 
     def run(self) -> Emitted:
         uniforms, decls = {}, []

@@ -100,13 +100,22 @@ def page_html(paths) -> str:
     return re.sub(r"BRDFX_[A-Z_]+", lambda m: values[m.group(0)], _asset("page.html"))
 
 
-def write_view(files, out_path, force: bool = False, plan=None) -> str:
+# A page larger than this is refused (browsers struggle far below a gigabyte); the
+# loader's limits (tokens, array elements) keep one file's part to a few MB.
+MAX_PAGE_MB = 64
+
+
+def write_view(files, out_path, force: bool = False, plan=None,
+               max_mb: float = MAX_PAGE_MB) -> str:
     """Write the page for files (paths of analytic .brdf files) to out_path, under the
     project's output policy (outputs.py); plan: the caller's outputs.Plan, if any."""
     if not files:
         raise BrdfxError("no .brdf files to show")
     outputs.resolve(out_path, force if plan is None else plan.force)   # before the work
     text = page_html(files)
+    if len(text) > max_mb * 1e6:
+        raise BrdfxError(f"the page would be {len(text) / 1e6:.0f} MB, over the limit of "
+                         f"{max_mb:g} MB (raise it with --max-page-mb)", out_path)
     if plan is not None:
         return plan.write(out_path, text, suffix=".html")
     return outputs.write(out_path, text, force, suffix=".html")
