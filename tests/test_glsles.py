@@ -88,10 +88,10 @@ def test_names_cannot_meet_builtins_or_each_other():
     text = """analytic
 ::begin parameters
 float n 1 10 2
-float a__b 0 1 0.5
 float a_b 0 1 0.25
 ::end parameters
 ::begin shader
+float a__b = 0.5;
 vec3 reflect(vec3 i, vec3 n) { return i; }
 float phi(float x) { float phi = x * 2.0; return phi; }
 vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
@@ -105,8 +105,9 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
     brdf = program.loads(text)
     es = glsles.emit(brdf)
     assert "reflect(" not in es.source.replace("f0_reflect(", "")
-    assert len(set(es.uniforms.values())) == 3
+    assert len(set(es.uniforms.values())) == 2   # (a parameter named a__b is refused)
     assert all("__" not in name for name in es.uniforms.values())
+    assert "a__b" not in es.source
     r = reread(brdf, es).evaluate([0.6, 0.0, 0.8], [0, 0, 1])
     assert np.allclose(r, brdf.evaluate([0.6, 0.0, 0.8], [0, 0, 1]))
     assert np.allclose(r, [(0.6 + 0.75) * 4 + 0.5, 0.5, 0.8 * 4 + 0.5])
