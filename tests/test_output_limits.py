@@ -43,7 +43,7 @@ def test_a_table_that_fits_the_loader_loads_back(tmp_path, capsys):
 def test_huge_arrays_are_refused_at_load_with_their_place():
     with pytest.raises(BrdfxError, match=f"more than {MAX_ARRAY_ELEMENTS} elements") as e:
         loads(text("return vec3(a[0] + n);", "float a[100000000];\n"), "a.brdf")
-    assert (e.value.file, e.value.line, e.value.column) == ("a.brdf", 6, 9)
+    assert (e.value.file, e.value.line, e.value.column) == ("a.brdf", 6, 7)
     with pytest.raises(BrdfxError, match="elements in all"):   # many arrays count too
         loads(text("return vec3(n);", "float a[100000], b[100000];\n"))
 

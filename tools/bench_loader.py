@@ -22,18 +22,18 @@ TAIL = "}\n::end shader\n"
 
 
 def functions(count=20000):
-    fs = "".join(f"float f{i}(float x) {{ float y = x * {i % 7 + 1}.0 + 0.5; return "
-                 f"y * y - x; }}\n" for i in range(count))
+    fs = "".join(f"float f{i}(float x) {{ return x * {i % 7 + 1}.0; }}\n"
+                 for i in range(count))
     return HEAD + fs + BRDF + "    return vec3(f0(n) + f1(n));\n" + TAIL
 
 
 def statements(count=49000):
-    body = "    float s = n;\n" + "    s = s * 0.5 + 1.0;\n" * count
+    body = "float s = n;\n" + "s += n;\n" * count
     return HEAD + BRDF + body + "    return vec3(s);\n" + TAIL
 
 
 def swizzles(count=20000):
-    body = "    vec3 v = L;\n" + "    v = v.zxy + v.yzx.xyz;\n" * count
+    body = "vec3 v = L;\n" + "v = v.zxy + v.yzx;\n" * count
     return HEAD + BRDF + body + "    return v;\n" + TAIL
 
 
@@ -73,9 +73,14 @@ def stages(text):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("shapes", nargs="*", default=list(SHAPES), choices=list(SHAPES))
+    ap.add_argument("shapes", nargs="*", metavar="SHAPE",
+                    help=f"some of {', '.join(SHAPES)} (default: all)")
     ap.add_argument("--profile", action="store_true", help="cProfile load of each shape")
     args = ap.parse_args(argv)
+    bad = [s for s in args.shapes if s not in SHAPES]
+    if bad:
+        ap.error(f"unknown shape(s) {', '.join(bad)}")
+    args.shapes = args.shapes or list(SHAPES)
     print(f"{'shape':12s} {'KB':>6s} {'tokens':>7s} {'parse':>6s} {'resolve':>7s} "
           f"{'load':>6s} {'s/MB':>5s} {'compile+eval':>12s}")
     for name in args.shapes:

@@ -11,6 +11,9 @@ bounded for any number of samples. Compiled closures are cached per precision.
 from __future__ import annotations
 
 import bisect
+import contextlib
+import gc
+import re
 import os
 
 import numpy as np
@@ -35,6 +38,19 @@ ENTRY = Entry("BRDF", _VEC3, (_VEC3,) * 5,
               "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)", "BRDF Explorer")
 
 
+@contextlib.contextmanager
+def _no_gc():
+    """The cyclic collector paused: loading makes a node per token and frees none, and
+    the collector's full passes over them were a third of the loading time."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def _front(tokens, uniforms):
     """parse -> resolve: the tree and the resolved program (raise GLSLError)."""
     tree = parse_tokens(tokens)
@@ -47,15 +63,12 @@ class BRDF:
     def __init__(self, bf: BrdfFile):
         self.file = bf
         self.path = bf.path
-        starts = [0]
-        for i, ch in enumerate(bf.shader):
-            if ch == "\n":
-                starts.append(i + 1)
-        self._line_starts = starts
+        self._line_starts = [0] + [m.end() for m in re.finditer("\n", bf.shader)]
         uniforms = [(p.name, _UNIFORM_TYPES[p.kind]) for p in bf.parameters]
         try:
             # tokenized once: deep.run may need to run the recursive stages twice
-            self.ast, self.program = deep.run(_front, tokenize(bf.shader), uniforms)
+            with _no_gc():
+                self.ast, self.program = deep.run(_front, tokenize(bf.shader), uniforms)
         except GLSLError as exc:
             line, col = self.locate(exc.pos)
             raise exc.located(self.path, line, col) from None

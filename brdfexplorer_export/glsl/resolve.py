@@ -55,8 +55,7 @@ class Program:
         self.entry = None                     # the BRDF FunctionDef
 
 
-# Array elements a shader may declare in all (written sizes; an initializer's size is
-# bounded by the token limit): the evaluator keeps every element per lane, and printed
+# Array elements a shader may declare in all (variables, not parameters): the evaluator keeps every element per lane, and printed
 # shaders (the page, the CUDA source) spell each zero out. The 90000-entry table of
 # the loader tests fits; a GPU's local memory holds far less.
 MAX_ARRAY_ELEMENTS = 1 << 17
@@ -134,10 +133,6 @@ class Resolver:
         n = _const_int(s)
         if n is None or n <= 0:
             self.err(s.pos, "array size must be a positive constant integer")
-        self.array_elements += n
-        if self.array_elements > MAX_ARRAY_ELEMENTS:
-            self.err(s.pos, f"the shader's arrays hold more than {MAX_ARRAY_ELEMENTS} "
-                     "elements in all, the evaluator's limit (each is kept per lane)")
         return Type(t.base, t.shape, n)
 
     # ------------------------------------------------------------ top level
@@ -271,6 +266,11 @@ class Resolver:
         for dec in d.declarators:
             init = self.expr(dec.init) if dec.init is not None else None
             t = self.type_of(d.tspec, dec.size, init, pos=dec.pos)
+            self.array_elements += t.array or 0
+            if self.array_elements > MAX_ARRAY_ELEMENTS:
+                self.err(dec.pos, f"the shader's arrays hold more than "
+                         f"{MAX_ARRAY_ELEMENTS} elements in all, the evaluator's limit "
+                         "(each is kept per lane)")
             if t == VOID:
                 self.err(dec.pos, f"variable {dec.name!r} declared void")
             if init is not None:

@@ -37,6 +37,7 @@ _MASTER = re.compile(r"""
     | (?P<op>[(),;{}\[\]]|""" + "|".join(re.escape(o) for o in _OPS) + r"""|[-+*/%&|^<>=!~?:.])
     | (?P<num>0[xX][A-Za-z0-9_.]*|(?:\d|\.\d)(?:[eE][+-]|[A-Za-z0-9_.])*)
     | (?P<end>\Z)
+    | (?P<bad>.)
     )
 """, re.S | re.X)
 
@@ -105,32 +106,36 @@ def tokenize(text: str) -> list[Token]:
     """Every token of text, then an END token at len(text)."""
     out = []
     append = out.append
-    pos, n = 0, len(text)
-    match = _MASTER.match
-    while True:
-        if len(out) > MAX_TOKENS:
+    words = {}   # word -> its kind: a shader repeats its names (and a type check costs)
+    # the master expression matches at every position (`bad` takes any other
+    # character), so finditer's matches are contiguous
+    for i, m in enumerate(_MASTER.finditer(text)):
+        if i > MAX_TOKENS:
             raise GLSLError(f"the shader has more than {MAX_TOKENS} tokens, the "
                             "evaluator's limit (loading stays within about two seconds)",
                             out[-1].pos)
-        m = match(text, pos)
-        if m is None:
-            at = len(text) - len(text[pos:].lstrip(" \t\r\n\f\v"))
-            raise GLSLError(f"syntax error: unexpected character {text[at]!r}", at)
         kind = m.lastgroup
-        start = m.start(kind)
         if kind == "op":
-            append(Token(OP, m.group(kind), start))
+            append(Token(OP, m.group(kind), m.start(kind)))
         elif kind == "word":
-            append(_word(m.group(kind), start))
+            t = m.group(kind)
+            k = words.get(t)
+            if k is None:
+                k = words[t] = _word(t, 0).kind
+            append(Token(k, t, m.start(kind)))
         elif kind == "float":
             t = m.group(kind)
-            append(Token(NUM_FLOAT, t, start, float(t)))
+            append(Token(NUM_FLOAT, t, m.start(kind), float(t)))
         elif kind == "num":
-            append(_number(m.group(kind), start))
-        elif kind == "open":
-            raise GLSLError("unterminated /* comment", start)
+            append(_number(m.group(kind), m.start(kind)))
+        elif kind == "line" or kind == "block":
+            continue   # comments
         elif kind == "end":
-            break
-        pos = m.end()
-    append(Token(END, "", n))
-    return out
+            append(Token(END, "", len(text)))
+            return out
+        elif kind == "open":
+            raise GLSLError("unterminated /* comment", m.start(kind))
+        else:
+            raise GLSLError(f"syntax error: unexpected character {m.group(kind)!r}",
+                            m.start(kind))
+    raise AssertionError("the master expression matches the end of any text")
