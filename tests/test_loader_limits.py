@@ -50,3 +50,29 @@ def test_a_megabyte_table_loads_in_time():
     prog = loads(text)
     assert time.process_time() - t0 < BOUND_S
     assert np.allclose(prog.evaluate([0, 0, 1], [0, 0, 1], params={"n": 7.0}), 0.007)
+
+
+def _shapes():
+    import importlib.util
+    import os
+    path = os.path.join(os.path.dirname(__file__), "..", "tools", "bench_loader.py")
+    spec = importlib.util.spec_from_file_location("bench_loader", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("shape", ["functions", "statements", "swizzles"])
+def test_loading_time_is_linear_in_the_text(shape):
+    """tools/bench_loader.py's shapes at a quarter and at full size: CPU time grows
+    about linearly (a quadratic stage would take 16 times as long)."""
+    make = getattr(_shapes(), shape)
+    full = {"functions": 12000, "statements": 24000, "swizzles": 12000}[shape]
+    times = []
+    for count in (full // 4, full):
+        text = make(count)
+        t0 = time.process_time()
+        loads(text)
+        times.append(time.process_time() - t0)
+    assert times[1] < 6 * times[0] + 0.3, times
+    assert times[1] < 6.0 * len(make(full)) / 1e6 + 0.5   # generous: ~3-5 s per MB here
