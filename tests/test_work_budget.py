@@ -164,3 +164,39 @@ def test_ctrl_c_in_the_deep_worker_is_one_line_and_130(tmp_path, workers_before_
     rest = proc.stderr.read()
     assert proc.wait(timeout=120) == 130, rest
     assert rest.strip() == "brdfx: interrupted", rest
+
+
+def test_ctrl_c_while_mesa_compiles_is_one_line_and_130(tmp_path):
+    """moderngl holds the interpreter while Mesa compiles: SIGINT must still end the
+    process with one line and status 130 (backends/sigint.py)."""
+    from brdfexplorer_export.backends import gl
+    try:
+        gl.context()
+    except gl.GLUnavailable as exc:
+        if gl.gl_required():
+            raise
+        pytest.skip(f"no GL: {exc}")
+    f = tmp_path / "calls.brdf"   # 2^16 calls inlined: Mesa compiles for minutes
+    f.write_text(text("return vec3(f16(n));", "float f0(float x) { return sin(x); }\n" + "".join(
+        f"float f{i}(float x) {{ return f{i - 1}(x) * 1.0001 + f{i - 1}(x * 0.5); }}\n"
+        for i in range(1, 17))))
+    script = (
+        "import sys, contextlib\n"
+        "from brdfexplorer_export.backends import sigint\n"
+        "inner = sigint.ends_process\n"
+        "@contextlib.contextmanager\n"
+        "def marked():\n"
+        "    with inner():\n"
+        f"        print({MARK!r}, file=sys.stderr, flush=True)\n"
+        "        yield\n"
+        "sigint.ends_process = marked\n"
+        "from brdfexplorer_export.cli import main\n"
+        f"sys.exit(main(['eval', {str(f)!r}, '--backend', 'gl', '--max-work', '1e9']))\n")
+    proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE,
+                            stdout=subprocess.DEVNULL, text=True,
+                            env=dict(os.environ, PYTHONPATH=ROOT))
+    assert proc.stderr.readline().strip() == MARK
+    proc.send_signal(signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait(timeout=120) == 130, rest
+    assert rest.strip() == "brdfx: interrupted", rest
