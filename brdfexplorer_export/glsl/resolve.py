@@ -438,15 +438,12 @@ class Resolver:
         t = b.type
         if not t.is_vector:
             self.err(e.pos, f"cannot access field .{e.name} of a {t}")
-        for s in SWIZZLE_SETS:
-            if all(c in s for c in e.name):
-                idx = [s.index(c) for c in e.name]
-                break
-        else:
+        idx = _swizzle(e.name)
+        if idx is None:
             self.err(e.pos, f"invalid swizzle .{e.name}")
         if len(idx) > 4 or max(idx) >= t.shape[0]:
             self.err(e.pos, f"swizzle .{e.name} out of range for {t}")
-        e.base, e.swizzle = b, idx
+        e.base, e.swizzle = b, list(idx)
         rt = Type(t.base) if len(idx) == 1 else Type(t.base, (len(idx),))
         return self._set(e, rt, b.const, b.pure)
 
@@ -693,6 +690,20 @@ class Resolver:
 def _const_int(node):
     """The value of a resolved constant int expression (the fold stage)."""
     return int(fold.value(node).reshape(-1)[0])
+
+
+_SWIZZLES: dict = {}   # swizzle text of at most 4 letters -> its indices (or None)
+
+
+def _swizzle(name):
+    """The component indices of a swizzle (.zxy -> (2, 0, 1)), or None if invalid."""
+    if name in _SWIZZLES:
+        return _SWIZZLES[name]
+    idx = next((tuple(s.index(c) for c in name) for s in SWIZZLE_SETS
+                if all(c in s for c in name)), None)
+    if len(name) <= 4:
+        _SWIZZLES[name] = idx
+    return idx
 
 
 def resolve(items, uniforms, entry: Entry):
