@@ -1,6 +1,7 @@
 """The loader's two size limits (documented in glsl/parser.py and glsl/tokens.py): a
 file of any size is loaded or refused within the time bound, with an error naming
-the limit; shaders of the size Mesa users write load."""
+the limit; shaders of the size Mesa users write load. Bounds are CPU time
+(time.process_time), so a loaded machine passes."""
 import time
 
 import numpy as np
@@ -18,10 +19,10 @@ def shader(expr: str) -> str:
 
 
 def timed_refusal(text, match):
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     with pytest.raises(BrdfxError, match=match) as info:
         loads(text, "big.brdf")
-    assert time.perf_counter() - t0 < BOUND_S
+    assert time.process_time() - t0 < BOUND_S
     assert str(info.value).startswith("big.brdf:8:")     # located in the file
     return info.value
 
@@ -45,7 +46,33 @@ def test_a_megabyte_table_loads_in_time():
     text = shader("T[int(n)]").replace(
         "vec3 BRDF", f"const float T[90000] = float[90000]({values});\nvec3 BRDF")
     assert len(text) > 900_000
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     prog = loads(text)
-    assert time.perf_counter() - t0 < BOUND_S
+    assert time.process_time() - t0 < BOUND_S
     assert np.allclose(prog.evaluate([0, 0, 1], [0, 0, 1], params={"n": 7.0}), 0.007)
+
+
+def _shapes():
+    import importlib.util
+    import os
+    path = os.path.join(os.path.dirname(__file__), "..", "tools", "bench_loader.py")
+    spec = importlib.util.spec_from_file_location("bench_loader", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("shape", ["functions", "statements", "swizzles"])
+def test_loading_time_is_linear_in_the_text(shape):
+    """tools/bench_loader.py's shapes at a quarter and at full size: CPU time grows
+    about linearly (a quadratic stage would take 16 times as long)."""
+    make = getattr(_shapes(), shape)
+    full = {"functions": 12000, "statements": 24000, "swizzles": 12000}[shape]
+    times = []
+    for count in (full // 4, full):
+        text = make(count)
+        t0 = time.process_time()
+        loads(text)
+        times.append(time.process_time() - t0)
+    assert times[1] < 6 * times[0] + 0.3, times
+    assert times[1] < 6.0 * len(make(full)) / 1e6 + 0.5   # generous: ~3-5 s per MB here

@@ -61,17 +61,24 @@ def run_demo(args) -> int:
     return 0
 
 
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"brdfx: warning: {message}\n"   # the message names its file and line
+
+
 def main(argv=None) -> int:
     try:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
         warnings.simplefilter("ignore", RuntimeWarning)
+        warnings.formatwarning = _one_line_warning
         parser = build_parser()
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
             return int(exc.code or 0)
-        return int(args.func(args) or 0)
+        from ..glsl import work
+        with work.limit(getattr(args, "max_work", None)):   # --max-work, where offered
+            return int(args.func(args) or 0)
     except BrdfxError as exc:
         print(f"brdfx: error: {exc}", file=sys.stderr)
         return 2

@@ -11,6 +11,9 @@ bounded for any number of samples. Compiled closures are cached per precision.
 from __future__ import annotations
 
 import bisect
+import contextlib
+import gc
+import re
 import os
 
 import numpy as np
@@ -18,7 +21,7 @@ import numpy as np
 from ..brdf.file import BrdfFile, Parameter, load_file, loads_file
 from ..errors import BrdfxError
 from . import compile as _compile
-from . import deep
+from . import deep, work
 from .errors import GLSLError
 from .parser import parse_tokens
 from .resolve import Entry, resolve
@@ -35,6 +38,19 @@ ENTRY = Entry("BRDF", _VEC3, (_VEC3,) * 5,
               "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)", "BRDF Explorer")
 
 
+@contextlib.contextmanager
+def _no_gc():
+    """The cyclic collector paused: loading makes a node per token and frees none, and
+    the collector's full passes over them were a third of the loading time."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def _front(tokens, uniforms):
     """parse -> resolve: the tree and the resolved program (raise GLSLError)."""
     tree = parse_tokens(tokens)
@@ -47,15 +63,12 @@ class BRDF:
     def __init__(self, bf: BrdfFile):
         self.file = bf
         self.path = bf.path
-        starts = [0]
-        for i, ch in enumerate(bf.shader):
-            if ch == "\n":
-                starts.append(i + 1)
-        self._line_starts = starts
+        self._line_starts = [0] + [m.end() for m in re.finditer("\n", bf.shader)]
         uniforms = [(p.name, _UNIFORM_TYPES[p.kind]) for p in bf.parameters]
         try:
             # tokenized once: deep.run may need to run the recursive stages twice
-            self.ast, self.program = deep.run(_front, tokenize(bf.shader), uniforms)
+            with _no_gc():
+                self.ast, self.program = deep.run(_front, tokenize(bf.shader), uniforms)
         except GLSLError as exc:
             line, col = self.locate(exc.pos)
             raise exc.located(self.path, line, col) from None
@@ -139,24 +152,30 @@ class BRDF:
 
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32", chunk=CHUNK, loop_cap=_compile.LOOP_CAP,
-                 instrument=None):
+                 instrument=None, max_work=None):
         """BRDF(L, V, N, X, Y) for direction arrays shaped (..., 3); returns (..., 3).
 
         precision: "float32" (what GPUs compute) or "float64" (analysis). chunk: lanes
         per pass. loop_cap: iterations after which a loop raises BrdfxError.
+        max_work: operations per sample (lane-operations per lane) before the
+        evaluation is refused; default work.current(), see work.py.
         instrument: None, or a factory of compile.Compiler's analysis hook (the
         tests' rounding-error model), for analysis runs.
         """
         if not isinstance(chunk, int) or chunk < 1:
             raise BrdfxError(f"chunk must be a positive int, not {chunk!r}")
+        max_work = work.current(max_work)
+        if not isinstance(max_work, int) or max_work < 1:
+            raise BrdfxError(f"max_work must be a positive int, not {max_work!r}")
         try:
             return deep.run(self._evaluate, L, V, N, X, Y, params, precision, chunk,
-                            loop_cap, instrument)
+                            loop_cap, instrument, max_work)
         except MemoryError:
-            raise BrdfxError(f"out of memory evaluating {self.path or 'the shader'} "
-                             f"(use a smaller chunk than {chunk})") from None
+            raise BrdfxError(f"out of memory evaluating the shader (use a smaller chunk "
+                             f"than {chunk})", self.path) from None
 
-    def _evaluate(self, L, V, N, X, Y, params, precision, chunk, loop_cap, instrument):
+    def _evaluate(self, L, V, N, X, Y, params, precision, chunk, loop_cap, instrument,
+                  max_work):
         entry, inits = self.compiled(precision, loop_cap, instrument)
         dtype = PRECISIONS[precision]
         uni = self.uniform_values(params, dtype)
@@ -165,15 +184,17 @@ class BRDF:
             try:
                 a = np.asarray(a, dtype=dtype)
             except (ValueError, TypeError):
-                raise BrdfxError(f"{name} must be an array of 3-vectors") from None
+                raise BrdfxError(f"{name} must be an array of 3-vectors", self.path) \
+                    from None
             if a.ndim == 0 or a.shape[-1] != 3:
-                raise BrdfxError(f"{name} must have shape (..., 3), not {a.shape}")
+                raise BrdfxError(f"{name} must have shape (..., 3), not {a.shape}",
+                                 self.path)
             inputs.append(a)
         try:
             shape = np.broadcast_shapes(*(a.shape for a in inputs))
         except ValueError:
             raise BrdfxError("L, V, N, X, Y shapes do not broadcast: "
-                             + ", ".join(str(a.shape) for a in inputs)) from None
+                             + ", ".join(str(a.shape) for a in inputs), self.path) from None
         count = int(np.prod(shape[:-1]))
         flat = [a.reshape(3, 1) if a.size == 3 else
                 np.broadcast_to(a, shape).reshape(count, 3) for a in inputs]
@@ -188,7 +209,7 @@ class BRDF:
                 stop = min(start + chunk, count)
                 n = stop - start
                 g = [None] * nglobals
-                fr = _compile.Frame(n, g)
+                fr = _compile.Frame(n, g, budget=max_work)
                 for slot, v in uniform_slots:
                     g[slot] = v
                 for slot, f, zero in inits:   # the snippet's own globals, in order
@@ -201,10 +222,34 @@ class BRDF:
                     raise self.error(f"loop did not finish within {exc.cap} iterations "
                                      "(GLSL loops must end; raise loop_cap if it is "
                                      "meant to run longer)", exc.pos) from None
+                except _compile.WorkBudgetError as exc:
+                    raise self.error(work_message(exc.budget), exc.pos) from None
                 if r is None:
                     r = np.zeros((3, 1), dtype=dtype)
                 out[start:stop] = np.broadcast_to(r, (3, n)).T
         return out.reshape(shape)
+
+
+def work_message(budget: int) -> str:
+    return (f"the shader runs more than {budget} operations per sample, the work "
+            "budget (raise it with --max-work or max_work=)")
+
+
+def check_work(bf, max_work: int | None = None) -> int | None:
+    """Refuse a BrdfFile whose estimate exceeds the budget (a BrdfxError at its BRDF
+    function); the estimate, or None where the evaluator cannot read the shader."""
+    try:
+        brdf = from_file(bf)
+    except BrdfxError:
+        return None   # a feature the evaluator lacks: the compiler says what it thinks
+    budget = work.current(max_work)
+    n = work.estimate(brdf)
+    if n > budget:
+        raise brdf.error(f"the shader would run about {n:.3g} operations per sample "
+                         f"(estimated before compiling), over the work budget of "
+                         f"{budget} (raise it with --max-work or max_work=)",
+                         brdf.program.entry.pos)
+    return n
 
 
 def from_file(bf: BrdfFile) -> BRDF:

@@ -55,6 +55,12 @@ class Program:
         self.entry = None                     # the BRDF FunctionDef
 
 
+# Array elements a shader may declare in all (variables, not parameters): the evaluator keeps every element per lane, and printed
+# shaders (the page, the CUDA source) spell each zero out. The 90000-entry table of
+# the loader tests fits; a GPU's local memory holds far less.
+MAX_ARRAY_ELEMENTS = 1 << 17
+
+
 class Resolver:
     def __init__(self, uniforms, entry: Entry):
         """uniforms: (name, Type) of the file's parameters, in order; entry: the
@@ -67,6 +73,7 @@ class Resolver:
         self.calls = []                       # every Call to a user function
         self.fn = None                        # FunctionDef being resolved
         self.loop_depth = 0
+        self.array_elements = 0
         for name, t in uniforms:
             self._declare_global(name, t, None, "uniform")
 
@@ -259,6 +266,11 @@ class Resolver:
         for dec in d.declarators:
             init = self.expr(dec.init) if dec.init is not None else None
             t = self.type_of(d.tspec, dec.size, init, pos=dec.pos)
+            self.array_elements += t.array or 0
+            if self.array_elements > MAX_ARRAY_ELEMENTS:
+                self.err(dec.pos, f"the shader's arrays hold more than "
+                         f"{MAX_ARRAY_ELEMENTS} elements in all, the evaluator's limit "
+                         "(each is kept per lane)")
             if t == VOID:
                 self.err(dec.pos, f"variable {dec.name!r} declared void")
             if init is not None:
@@ -426,15 +438,12 @@ class Resolver:
         t = b.type
         if not t.is_vector:
             self.err(e.pos, f"cannot access field .{e.name} of a {t}")
-        for s in SWIZZLE_SETS:
-            if all(c in s for c in e.name):
-                idx = [s.index(c) for c in e.name]
-                break
-        else:
+        idx = _swizzle(e.name)
+        if idx is None:
             self.err(e.pos, f"invalid swizzle .{e.name}")
         if len(idx) > 4 or max(idx) >= t.shape[0]:
             self.err(e.pos, f"swizzle .{e.name} out of range for {t}")
-        e.base, e.swizzle = b, idx
+        e.base, e.swizzle = b, list(idx)
         rt = Type(t.base) if len(idx) == 1 else Type(t.base, (len(idx),))
         return self._set(e, rt, b.const, b.pure)
 
@@ -681,6 +690,20 @@ class Resolver:
 def _const_int(node):
     """The value of a resolved constant int expression (the fold stage)."""
     return int(fold.value(node).reshape(-1)[0])
+
+
+_SWIZZLES: dict = {}   # swizzle text of at most 4 letters -> its indices (or None)
+
+
+def _swizzle(name):
+    """The component indices of a swizzle (.zxy -> (2, 0, 1)), or None if invalid."""
+    if name in _SWIZZLES:
+        return _SWIZZLES[name]
+    idx = next((tuple(s.index(c) for c in name) for s in SWIZZLE_SETS
+                if all(c in s for c in name)), None)
+    if len(name) <= 4:
+        _SWIZZLES[name] = idx
+    return idx
 
 
 def resolve(items, uniforms, entry: Entry):

@@ -35,6 +35,15 @@ class EmitError(Exception):
         self.pos = pos
 
 
+# Indentation stops growing here, so printed size stays linear in the nesting (3000
+# nested loops once printed 253 MB of spaces).
+MAX_INDENT = 16
+
+
+def indent(unit: str, depth: int) -> str:
+    return unit * min(depth, MAX_INDENT)
+
+
 class Printer:
     indent_unit = "    "
     reserved: frozenset = frozenset()
@@ -149,7 +158,7 @@ class Printer:
 
     # ------------------------------------------------------------ statements
     def stmt(self, s, depth: int) -> str:
-        pad = self.indent_unit * depth
+        pad = indent(self.indent_unit, depth)
         return getattr(self, "s_" + type(s).__name__)(s, depth, pad)
 
     def s_Empty(self, s, depth, pad):
@@ -182,12 +191,12 @@ class Printer:
 
     def _sub(self, s, depth, loop=False):
         """A branch or loop body, always braced."""
-        pad = self.indent_unit * depth
+        pad = indent(self.indent_unit, depth)
         stmts = s.stmts if isinstance(s, ast.Block) else [s]
         guard = self.loop_guard() if loop else None
         inner = "".join(self.stmt(x, depth + 1) for x in stmts)
         if guard:
-            inner = f"{self.indent_unit * (depth + 1)}{guard}\n{inner}"
+            inner = f"{indent(self.indent_unit, depth + 1)}{guard}\n{inner}"
         return f"{{\n{inner}{pad}}}"
 
     def s_If(self, s, depth, pad):
@@ -205,7 +214,7 @@ class Printer:
         return self._for(s, s.init, depth)
 
     def _for(self, s, init, depth):
-        pad = self.indent_unit * depth
+        pad = indent(self.indent_unit, depth)
         init = (self.stmt(init, 0).strip() if init is not None else "") or ";"
         cond = self.expr(s.cond) if s.cond is not None else ""
         step = self.expr(s.step) if s.step is not None else ""
