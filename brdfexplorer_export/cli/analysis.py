@@ -6,7 +6,9 @@ import argparse
 import os
 
 from .. import outputs
-from ..analysis import checks, claims, measure
+from ..analysis import checks, claims, measure, portability
+from ..errors import BrdfxError
+from ..views import plots
 from ..views import figures
 from .common import add_backend, add_force, add_json, add_param, write_json
 
@@ -55,6 +57,14 @@ def add_commands(sub) -> None:
     p.add_argument("--skip", action="append", default=[], metavar="CHECK",
                    type=_checks, help="leave out these checks (repeatable or a,b)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random settings")
+    p.add_argument("--portability", action="store_true",
+                   help="instead: undefined behaviour (line, operation, first input, "
+                   "whether it reaches the output) and every backend side by side; "
+                   "--strict exits 1 when a finding reaches the output")
+    p.add_argument("--quick", action="store_true",
+                   help="with --portability: a coarse sample plan (22.5 deg steps)")
+    p.add_argument("-o", "--output", metavar="FIG",
+                   help="with --portability: a figure of where the findings lie")
     add_backend(p)
     add_force(p)
     p.set_defaults(func=run_check)
@@ -83,6 +93,10 @@ def run_paper(args) -> int:
 def run_check(args) -> int:
     if args.json:
         outputs.resolve(args.json, args.force)
+    if args.portability:
+        return _run_portability(args)
+    if args.quick or args.output:
+        raise BrdfxError("--quick and -o go with --portability")
     report = checks.run_checks(args.file, args.param, args.backend, args.seed,
                                mode=args.mode, only=args.only, skip=args.skip,
                                strict=args.strict)
@@ -91,6 +105,19 @@ def run_check(args) -> int:
     else:
         print(checks.format_report(report))
     return 0 if report["passed"] else 1      # one verdict: the JSON's "passed"
+
+
+def _run_portability(args) -> int:
+    if args.output:
+        plots.check_output(args.output, args.force)
+    report = portability.run_portability(args.file, quick=args.quick)
+    if args.output:
+        portability.figure(report, args.output, args.force)
+    if args.json:
+        write_json(portability.public(report), args.json, args.force)
+    else:
+        print(portability.format_report(report))
+    return 1 if args.strict and report["reaching"] else 0
 
 
 def _checks(text: str) -> str:

@@ -86,7 +86,8 @@ class Compiler:
         dims = ((t.array,) if t.array is not None else ()) + t.shape + (1,)
         return np.zeros(dims, dtype=self.dtype(t))
 
-    def wrap(self, f, op):
+    def wrap(self, f, op, node=None):
+        """node: the call or operator node of f (an analysis subclass locates it)."""
         return f if self.instrument is None else self.instrument.wrap(f, op)
 
     def folded(self, e):
@@ -201,9 +202,9 @@ class Compiler:
             return out
         return values
 
-    def arith(self, op, lt, rt):
+    def arith(self, op, lt, rt, node=None):
         """The (instrumented) NumPy function of an arithmetic lt op rt."""
-        return self.wrap(ops.binary(op, lt, rt, self.fd), op)
+        return self.wrap(ops.binary(op, lt, rt, self.fd), op, node)
 
     def x_Binary(self, e):
         chain = list(ast.left_spine(e))
@@ -217,7 +218,7 @@ class Compiler:
         if op in ops.CMP_OPS or op in ("==", "!=", "^^"):
             f = ops.compare(op, lt)
         else:
-            f = self.arith(op, lt, e.right.type)
+            f = self.arith(op, lt, e.right.type, e)
         if e.left.pure and not e.right.pure:
             vals = self.operands([e.left, e.right])
             return lambda fr: f(*vals(fr))
@@ -232,7 +233,7 @@ class Compiler:
             if b.op in ops.CMP_OPS or b.op in ("==", "!=", "^^"):
                 f = ops.compare(b.op, b.left.type)
             else:
-                f = self.arith(b.op, b.left.type, b.right.type)
+                f = self.arith(b.op, b.left.type, b.right.type, b)
             steps.append((f, self.expr(b.right)))
 
         def chain_run(fr):
@@ -307,7 +308,7 @@ class Compiler:
                 return x
             return assign
         read = self.expr(e.target)
-        f = self.arith(e.op[:-1], e.target.type, e.value.type)
+        f = self.arith(e.op[:-1], e.target.type, e.value.type, e)
 
         def assign_op(fr):
             y = v(fr)   # first: Mesa reads the target after the value has run
@@ -338,7 +339,7 @@ class Compiler:
         if target.ret.base == "float" and target.name not in ops.NO_SUBNORMALS:
             f = ops.ftz(f, self.fd)
         if target.ret.base == "float":
-            f = self.wrap(f, target.name)
+            f = self.wrap(f, target.name, e)
         if len(e.args) == 1:
             a = self.expr(e.args[0])
             return lambda fr: f(a(fr))

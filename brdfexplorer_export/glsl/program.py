@@ -126,8 +126,9 @@ class BRDF:
         return self._compiled[key]
 
     def _build(self, fdtype, loop_cap, instrument):
-        c = _compile.Compiler(fdtype, loop_cap,
-                              instrument() if instrument is not None else None)
+        hook = instrument() if instrument is not None else None
+        # a hook may bring its own Compiler subclass (glsl/track.py's domain tracking)
+        c = getattr(hook, "compiler", _compile.Compiler)(fdtype, loop_cap, hook)
         entry = c.function(self.program.entry)
         inits = []
         for sym, init in self.program.global_inits:
