@@ -150,31 +150,44 @@ def _runs(evaluate, plan):
             for _, s in plan.settings]
 
 
-def backend_outputs(path, bf, brdf, plan, f32):
+OTHERS = ("gl", "cuda-host", "browser")   # the backends besides the evaluator
+
+
+def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
     """[(name, outputs per run or None, why skipped)] for the compared backends."""
     rows = [("evaluator float32", f32, None),
             ("evaluator float64",
              _runs(lambda L, V, s: brdf.evaluate(L, V, params=s, precision="float64",
                                                  chunk=plan.lanes), plan), None)]
+    if "gl" in others:
+        rows.append(("Mesa GL", *_gl_runs(bf, plan)))
+    if "cuda-host" in others:
+        rows.append(("CUDA as host C++", None, "the host C++ translation (brdfx "
+                     "translate --to cuda --host) is not part of this version"))
+    if "browser" in others:
+        rows.append(("Chromium GLSL ES", *_browser_runs(brdf, plan)))
+    return rows
+
+
+def _gl_runs(bf, plan):
     try:
         gl = open_brdf(bf, "gl")
-        rows.append(("Mesa GL", _runs(lambda L, V, s: gl.evaluate(L, V, params=s), plan),
-                     None))
     except BackendUnavailable as exc:
-        rows.append(("Mesa GL", None, str(exc)))
+        return None, str(exc)
     except BrdfxError as exc:   # Mesa refuses the file: a result of its own
-        rows.append(("Mesa GL", None, f"does not compile: {exc}"))
-    rows.append(("CUDA as host C++", None, "the host C++ translation (brdfx translate "
-                 "--to cuda --host) is not part of this version"))
+        return None, f"does not compile: {exc}"
+    return _runs(lambda L, V, s: gl.evaluate(L, V, params=s), plan), None
+
+
+def _browser_runs(brdf, plan):
     from ..backends import browser
     try:
         runs = browser.evaluate_runs(brdf, plan.L, plan.V, [s for _, s in plan.settings])
-        rows.append(("Chromium GLSL ES", [r.astype(np.float64) for r in runs], None))
     except BackendUnavailable as exc:
-        rows.append(("Chromium GLSL ES", None, str(exc)))
+        return None, str(exc)
     except BrdfxError as exc:   # WebGL2 refuses the translation
-        rows.append(("Chromium GLSL ES", None, f"does not compile: {exc}"))
-    return rows
+        return None, f"does not compile: {exc}"
+    return [r.astype(np.float64) for r in runs], None
 
 
 def _errors(out, ref):
@@ -195,8 +208,9 @@ def _errors(out, ref):
 
 # ---------------------------------------------------------------- the check
 
-def run_portability(path, quick: bool = False) -> dict:
-    """The report of `brdfx check FILE --portability --json`."""
+def run_portability(path, quick: bool = False, others=OTHERS) -> dict:
+    """The report of `brdfx check FILE --portability --json` (others: which of
+    OTHERS to run besides the evaluator; the tests of the scan leave them out)."""
     if not os.path.isfile(path):
         raise BrdfxError("no such file", path)
     bf = load_file(path)
@@ -215,7 +229,7 @@ def run_portability(path, quick: bool = False) -> dict:
     for s in sites:
         for run, h in s.hits.items():
             undefined[run] |= h
-    backends = backend_outputs(path, bf, brdf, plan, f32)
+    backends = backend_outputs(bf, brdf, plan, f32, others)
     outs = {name: o for name, o, _ in backends}
     for f, s in zip(findings, sites):
         run, lane = f["first_run"], f["first_lane"]

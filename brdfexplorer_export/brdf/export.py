@@ -70,12 +70,20 @@ def _parameters(spec: ExportSpec, argument: str) -> list[Parameter]:
     return params
 
 
+# H = normalize(L + V) is undefined at L = -V (the lit sphere at theta 90 deg puts L
+# there): h = L + V is normalized only where N.h > 0, which is where N.H > 0, and c is
+# clamped to 0 anyway
 _ARGUMENT = ("    // the lobe argument: N.H (Blinn) or, with use_RdotV, R.V (Phong)\n"
-             "    float c = use_RdotV ? dot(reflect(-L, N), V) : dot(N, normalize(L + V));\n"
+             "    vec3 h = L + V;\n"
+             "    float c = use_RdotV ? dot(reflect(-L, N), V)\n"
+             "                        : (dot(N, h) > 0.0 ? dot(N, normalize(h)) : 0.0);\n"
              "    c = max(c, 0.0);\n")
 # s = 1 - c from the vectors themselves, |N - H|^2 / 2 (or |R - V|^2 / 2), for the
 # methods that take it: no cancellation near the peak, where large n needs it most
-_SIGMA = ("    vec3 d = use_RdotV ? reflect(-L, N) - V : N - normalize(L + V);\n"
+# (at h = 0, d = 2N: s = 1, the lobe's value at N.H = 0)
+_SIGMA = ("    vec3 hs = L + V;\n"
+          "    vec3 d = use_RdotV ? reflect(-L, N) - V\n"
+          "                       : (dot(hs, hs) > 0.0 ? N - normalize(hs) : N + N);\n"
           "    float s = min(0.5 * dot(d, d), 1.0);\n")
 _SHADE = ("    if (divide_by_NdotL)\n"
           "        lobe = lobe / dot(N, L);\n"

@@ -370,7 +370,9 @@ METHODS: tuple[Method, ...] = (
            _simple("pow(c, n)"), argument="RdotV", exact=True, baseline=True,
            cost_class="one pow"),
     Method("exp2_log2", "exp2(n * log2(c))", closed_forms.exact,
-           _simple("exp2(n * log2(c))"), exact=True, cost_class="log2 + exp2"),
+           # log2(0) is undefined in GLSL: c = 0 (N.H <= 0) gives 0 by a select
+           _simple("c > 0.0 ? exp2(n * log2(c)) : 0.0"), exact=True,
+           cost_class="log2 + exp2"),
     Method("paper_cubic", "the paper's cubic f (epicenter only)", closed_forms.cubic_t,
            _glsl_cubic, has_coefficients=True, forms=FORMS, n_min=1.0, paper=True,
            cost_class="3 fma + coefficients"),
