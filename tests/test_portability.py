@@ -151,7 +151,7 @@ def test_operands_and_reach(tmp_path):
                                          others=())
     (f,) = report["findings"]
     first = portability.Plan(loads_file(shader(body)), quick=True).L[f["first_lane"]]
-    assert f["operands"][0][0] == pytest.approx(float(F(first[2]) - F(0.5)))
+    assert f["operands"][0] == pytest.approx(float(F(first[2]) - F(0.5)))
     assert f["reaches_output"]
     contained = "float a = log(L.z - 0.5);\nreturn vec3(max(a, 0.0));"
     report = portability.run_portability(write(tmp_path, "contained", contained),

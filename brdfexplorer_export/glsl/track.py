@@ -32,16 +32,17 @@ from .compile import Compiler
 
 INT_MIN = np.int32(-2 ** 31)
 
-# op -> (condition on the operands, what is undefined, alternatives)
-_F = ("nan", "zero", "inf")
+# op -> (condition on the operands, what is undefined, alternative results: what
+# other GPUs and compilers give there, by name, see _alt)
 DOMAINS = {
-    "pow": (lambda x, y: (x < 0) | ((x == 0) & (y <= 0)), "x < 0, or x = 0 and y <= 0", _F),
-    "log": (lambda x: x <= 0, "x <= 0", _F),
-    "log2": (lambda x: x <= 0, "x <= 0", _F),
-    "sqrt": (lambda x: x < 0, "x < 0", _F),
-    "inversesqrt": (lambda x: x <= 0, "x <= 0", _F),
-    "asin": (lambda x: np.abs(x) > 1, "|x| > 1", _F),
-    "acos": (lambda x: np.abs(x) > 1, "|x| > 1", _F),
+    "pow": (lambda x, y: (x < 0) | ((x == 0) & (y <= 0)), "x < 0, or x = 0 and y <= 0",
+            ("nan", "zero", "inf", "abs")),
+    "log": (lambda x: x <= 0, "x <= 0", ("nan", "-inf")),
+    "log2": (lambda x: x <= 0, "x <= 0", ("nan", "-inf")),
+    "sqrt": (lambda x: x < 0, "x < 0", ("nan", "zero", "abs")),
+    "inversesqrt": (lambda x: x <= 0, "x <= 0", ("nan", "inf")),
+    "asin": (lambda x: np.abs(x) > 1, "|x| > 1", ("nan", "clamped")),
+    "acos": (lambda x: np.abs(x) > 1, "|x| > 1", ("nan", "clamped")),
     "atan2": (lambda y, x: (y == 0) & (x == 0), "y = 0 and x = 0", ("nan", "zero", "pi")),
     "normalize": (lambda v: np.all(v == 0, axis=0, keepdims=True), "a zero vector",
                   ("nan", "zero")),
@@ -57,8 +58,12 @@ READ_ALTS = ("one", "nan")
 ORDER_ALTS = ("reversed",)
 
 
-def _alt(name, args, r):
-    """The alternative result `name` of an op with operands args and result r."""
+def _alt(name, f, args, r):
+    """The alternative result `name` of the op f with operands args and result r."""
+    if name == "abs":      # the operand's magnitude (SwiftShader's pow of x < 0)
+        return f(np.abs(args[0]), *args[1:])
+    if name == "clamped":  # the operand clamped into the domain
+        return f(np.clip(args[0], -1, 1))
     if name == "lo":
         return args[1]
     if name == "hi":
@@ -66,7 +71,7 @@ def _alt(name, args, r):
     if name == "cmod":   # C's remainder (the dividend's sign) instead of Mesa's
         a, b = (x.astype(np.int64) for x in args)
         return np.where(b == 0, 0, np.fmod(a, np.where(b == 0, 1, b))).astype(r.dtype)
-    v = {"nan": np.nan, "zero": 0, "inf": np.inf, "pi": np.pi, "one": 1, "izero": 0,
+    v = {"nan": np.nan, "zero": 0, "inf": np.inf, "-inf": -np.inf, "pi": np.pi, "one": 1, "izero": 0,
          "minus1": -1, "imax": 2 ** 31 - 1}[name]
     return np.asarray(v).astype(r.dtype)
 
@@ -234,7 +239,7 @@ class TrackingCompiler(Compiler):
                 site.record(tracker.run, ev, args)
                 alt = tracker.chosen(site)
                 if alt is not None:
-                    r = np.where(ev, _alt(alt, args, r), r).astype(r.dtype, copy=False)
+                    r = np.where(ev, _alt(alt, f, args, r), r).astype(r.dtype, copy=False)
             return r
         return tracked
 
