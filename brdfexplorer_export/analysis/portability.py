@@ -45,7 +45,7 @@ PLAN = {"full": {"theta_step": 10.0, "phi_count": 18},
 INTERIOR = (0.25, 0.5, 0.75)
 REACH_CAP = 4096            # samples per finding rerun with each alternative
 DISAGREE_FLOOR = 1e-3       # a backend disagrees where its error is above this ...
-NOISE_FACTOR = 64.0         # ... and above this many times the float32 noise floor
+NOISE_FACTOR = 64.0         # ... and this many times float32's 99th percentile error
 RELATIVE_TO_PEAK = 1e-3     # errors are relative to max(|f64|, this * the run's peak)
 
 
@@ -297,28 +297,35 @@ def _reaches(brdf, plan, tracker, site, f32):
 
 
 def _compare(backends, findings, sites, undefined, plan):
+    """A row per backend: against the float64 evaluator outside the undefined samples
+    (its largest finite error, the samples where one side is not finite), and the
+    samples where it disagrees with the float32 evaluator (error above the
+    tolerance), traced to the findings there or counted as unexplained."""
     ref = next(o for name, o, _ in backends if name == "evaluator float64")
     f32 = next(o for name, o, _ in backends if name == "evaluator float32")
-    floor_errs = _errors(f32, ref)
-    floor = max((float(e[~u].max(initial=0.0)) for e, u in zip(floor_errs, undefined)),
-                default=0.0)
-    tol = max(DISAGREE_FLOOR, NOISE_FACTOR * floor)
+    noise = np.concatenate([e[~u & np.isfinite(e)] for e, u in
+                            zip(_errors(f32, ref), undefined)] + [np.zeros(1)])
+    floor = float(noise.max())
+    # disagreeing: beyond what float32 rounding gives on 99 % of the samples (a file
+    # that cancels catastrophically somewhere has a float32 max error of any size)
+    tol = max(DISAGREE_FLOOR, NOISE_FACTOR * float(np.quantile(noise, 0.99)))
     rows = []
     for name, out, why in backends:
         if out is None:
             rows.append({"backend": name, "skipped": why})
             continue
-        errs = _errors(out, ref)
         worst, at = 0.0, None
-        inside = outside = 0
+        inside = outside = nonfinite = 0
         traced = {}
         first_unexplained = None
-        for run, (e, u) in enumerate(zip(errs, undefined)):
-            outer = np.where(u, 0.0, e)
+        for run, (e, d, u) in enumerate(zip(_errors(out, ref), _errors(out, f32),
+                                            undefined)):
+            outer = np.where(u | ~np.isfinite(e), 0.0, e)
             k = int(np.argmax(outer))
             if outer[k] > worst:
                 worst, at = float(outer[k]), (run, k)
-            bad = e > tol
+            nonfinite += int((~u & ~np.isfinite(e)).sum())
+            bad = d > tol     # disagreeing with the float32 evaluator (GLSL's precision)
             inside += int((bad & u).sum())
             out_bad = bad & ~u
             outside += int(out_bad.sum())
@@ -329,9 +336,9 @@ def _compare(backends, findings, sites, undefined, plan):
                 if h is not None and (bad & h).any():
                     traced[f["where"]] = traced.get(f["where"], 0) + int((bad & h).sum())
         rows.append({"backend": name, "max_error_outside_undefined": worst,
-                     "at": plan.sample(*at) if at else None,
-                     "noise_floor": floor, "times_noise_floor":
-                         (worst / floor if floor else (0.0 if worst == 0 else None)),
+                     "at": plan.sample(*at) if at else None, "noise_floor": floor,
+                     "times_noise_floor": worst / floor if floor else None,
+                     "nonfinite_mismatch_outside_undefined": nonfinite,
                      "tolerance": tol, "disagree_in_undefined": inside,
                      "traced_to": traced, "disagree_unexplained": outside,
                      "first_unexplained": first_unexplained})
@@ -362,7 +369,7 @@ def format_report(report: dict) -> str:
         lines.append(f"      {f['undefined']}; there: " + ", ".join(
             f"{name} {_vec(v)}" for name, v in f["backends"].items() if v is not None))
     lines.append(f"  {'backend':<20} {'max err outside':>15} {'x noise':>9} "
-                 f"{'disagree: undefined':>19} {'unexplained':>11}")
+                 f"{'non-finite':>10} {'disagree: undefined':>19} {'unexplained':>11}")
     for r in report["backends"]:
         if "skipped" in r:
             lines.append(f"  {r['backend']:<20} skipped: {r['skipped']}")
@@ -370,11 +377,15 @@ def format_report(report: dict) -> str:
         x = r["times_noise_floor"]
         lines.append(f"  {r['backend']:<20} {r['max_error_outside_undefined']:>15.3g} "
                      f"{'-' if x is None else format(x, '.3g'):>9} "
+                     f"{r['nonfinite_mismatch_outside_undefined']:>10} "
                      f"{r['disagree_in_undefined']:>19} {r['disagree_unexplained']:>11}")
     floor = next((r["noise_floor"] for r in report["backends"] if "noise_floor" in r), 0)
-    lines.append(f"  (errors relative to max(|float64|, {RELATIVE_TO_PEAK:g} x peak); "
-                 f"float32 noise floor {floor:.3g}; disagree above "
-                 f"{max(DISAGREE_FLOOR, NOISE_FACTOR * floor):.3g})")
+    tol = next((r["tolerance"] for r in report["backends"] if "tolerance" in r), 0)
+    lines.append(f"  (against the float64 evaluator, outside the samples of the findings: "
+                 f"errors relative to max(|float64|, {RELATIVE_TO_PEAK:g} x peak); "
+                 f"float32 noise floor {floor:.3g}; non-finite: samples where only one "
+                 f"side is finite; disagree: with the float32 evaluator, error above "
+                 f"{tol:.3g})")
     lines.append(report["verdict"])
     return "\n".join(lines)
 

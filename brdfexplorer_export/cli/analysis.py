@@ -63,6 +63,10 @@ def add_commands(sub) -> None:
                    "--strict exits 1 when a finding reaches the output")
     p.add_argument("--quick", action="store_true",
                    help="with --portability: a coarse sample plan (22.5 deg steps)")
+    p.add_argument("--skip-backend", action="append", default=[],
+                   choices=portability.OTHERS, metavar="BACKEND",
+                   help="with --portability: leave out a backend (repeatable; "
+                   f"{', '.join(portability.OTHERS)})")
     p.add_argument("-o", "--output", metavar="FIG",
                    help="with --portability: a figure of where the findings lie")
     add_backend(p)
@@ -95,8 +99,8 @@ def run_check(args) -> int:
         outputs.resolve(args.json, args.force)
     if args.portability:
         return _run_portability(args)
-    if args.quick or args.output:
-        raise BrdfxError("--quick and -o go with --portability")
+    if args.quick or args.output or args.skip_backend:
+        raise BrdfxError("--quick, --skip-backend and -o go with --portability")
     report = checks.run_checks(args.file, args.param, args.backend, args.seed,
                                mode=args.mode, only=args.only, skip=args.skip,
                                strict=args.strict)
@@ -110,7 +114,8 @@ def run_check(args) -> int:
 def _run_portability(args) -> int:
     if args.output:
         plots.check_output(args.output, args.force)
-    report = portability.run_portability(args.file, quick=args.quick)
+    others = [b for b in portability.OTHERS if b not in args.skip_backend]
+    report = portability.run_portability(args.file, quick=args.quick, others=others)
     if args.output:
         portability.figure(report, args.output, args.force)
     if args.json:
