@@ -235,3 +235,22 @@ def test_portable_file_strict_passes_and_bad_options(tmp_path):
     assert r.returncode == 0 and r.stdout.strip().endswith("portable"), r.stdout
     r = _cli(path, "--quick")
     assert r.returncode == 2 and "--portability" in r.stderr
+
+
+REF = os.environ.get("BRDFX_REFERENCE_BRDFS")
+
+
+@pytest.mark.skipif(not REF, reason="BRDFX_REFERENCE_BRDFS not set")
+def test_brdf_explorers_cooktorrance_pow_of_a_negative_base_at_l_equals_v():
+    """The case `brdfx check` reports only as non-finite: pow(1 - u, 5) in its Schlick
+    Fresnel term, u = dot(L, H) a rounding above 1 at L = V, found with its line and
+    first input, and reaching the output (a GPU giving 0 or |x|^5 draws a value)."""
+    path = os.path.join(REF, "cooktorrance.brdf")
+    report = portability.run_portability(path, quick=True, others=())
+    pows = [f for f in report["findings"] if f["operation"] == "pow"]
+    assert pows and pows[0]["reaches_output"]
+    f = pows[0]
+    assert open(path).read().splitlines()[f["line"] - 1][f["column"] - 1:].startswith("pow(")
+    s = f["first"]
+    assert (s["theta_L"], s["phi_L"]) == (s["theta_V"], s["phi_V"])   # L = V
+    assert -1e-6 < f["operands"][0] < 0 and f["operands"][1] == 5.0
