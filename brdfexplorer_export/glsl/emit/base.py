@@ -1,16 +1,23 @@
-"""A base printer from the resolved tree (glsl/ast.py nodes with resolver types) to C-like text.
+"""The base printer from the resolved tree (glsl/ast.py nodes with resolver types) to C-like text.
 
-Dialect printers (cuda.py, glsles.py) subclass Printer and override the hooks for types,
-literals, constructors, swizzles, built-in calls and declarations. The base class
-prints statements and operators with GLSL's (= C's) precedence and gives every symbol
-its printed name: globals and functions keep their names unless `reserved` (a dialect's
-keywords and header names) contains them; locals get one name per symbol within a
-function (`x`, `x_1`, ...), which also settles scope rules in which dialects differ
-(C++ puts a variable in scope inside its own initializer, GLSL after it).
+Both dialect printers (cuda.py: CUDA C++ and host C++17; glsles.py: GLSL ES 3.00)
+subclass Printer and override its hooks: names (global_name, new_function_name,
+_declare_local), types and declarations, literals, conversions, constructors,
+swizzles, built-in calls, the zero of an uninitialised variable and the loop guard.
+The base class prints statements and operators with GLSL's (= C's) precedence and
+gives every symbol its printed name: by default globals and functions keep their
+names unless `reserved` (a dialect's keywords and header names) contains them, and
+locals get one name per symbol within a function (`x`, `x_1`, ...), which also
+settles scope rules in which dialects differ (C++ puts a variable in scope inside
+its own initializer, GLSL after it).
+
+A printer fills its tables as it prints, so one printer prints once: fresh_run()
+makes a new one for each attempt when deep.run() retries after Python's recursion
+limit (a retry on a half-filled printer would print its output twice).
 """
 from __future__ import annotations
 
-from .. import ast
+from .. import ast, deep
 
 # C precedence levels (higher binds tighter), shared by GLSL, GLSL ES and C++
 PREC = {"||": 1, "^^": 2, "&&": 3, "|": 4, "^": 5, "&": 6, "==": 7, "!=": 7,
@@ -41,12 +48,18 @@ class Printer:
         self.taken = set()         # every printed global / function name
         self._all_idents = _identifiers(items)
         for sym in program.globals:
-            self.names[id(sym)] = self._fresh(sym.name, self.taken)
-        for item in items:
-            if isinstance(item, ast.FunctionDef) and item.name not in self.taken:
-                self.names[item.name] = self._fresh(item.name, self.taken)
+            self.names[id(sym)] = self.global_name(sym)
+        for item in items:   # overloads share their name
+            if isinstance(item, ast.FunctionDef) and item.name not in self.names:
+                self.names[item.name] = self.new_function_name(item.name)
 
     # ------------------------------------------------------------ names
+    def global_name(self, sym) -> str:
+        return self._fresh(sym.name, self.taken)
+
+    def new_function_name(self, name: str) -> str:
+        return self._fresh(name, self.taken)
+
     def _fresh(self, name, taken):
         """name, or name_1, name_2 ... : not reserved, not taken, not any other identifier."""
         if name not in self.reserved and name not in taken:
@@ -84,6 +97,10 @@ class Printer:
 
     def constructor(self, e) -> str:
         raise NotImplementedError
+
+    def default_init(self, t) -> str | None:
+        """The initializer of a local declared without one (None: none printed)."""
+        return None
 
     def convert(self, e) -> str:
         raise NotImplementedError
@@ -124,6 +141,10 @@ class Printer:
                 self._declare_local(p.sym)
         head = self.function_head(f)
         body = "".join(self.stmt(s, 1) for s in f.body.stmts)
+        zero = self.default_init(f.ret) if f.ret.base != "void" else None
+        if zero is not None and not (f.body.stmts and isinstance(f.body.stmts[-1], ast.Return)):
+            # a non-void function that runs off its end returns zeros, as the evaluator's
+            body += f"{self.indent_unit}return {zero};\n"
         return f"{head}\n{{\n{body}}}\n"
 
     # ------------------------------------------------------------ statements
@@ -143,7 +164,8 @@ class Printer:
         const = "const " if "const" in s.qualifiers else ""
         out = []
         for d in s.declarators:
-            init = None if d.init is None else self.expr(d.init, P_ASSIGN)
+            init = self.default_init(d.type) if d.init is None else \
+                self.expr(d.init, P_ASSIGN)
             self._declare_local(d.sym)   # after the initializer: GLSL's scope rule
             text = const + self.declaration(d.type, self.sym_name(d.sym))
             out.append(f"{pad}{text}{'' if init is None else ' = ' + init};\n")
@@ -153,11 +175,19 @@ class Printer:
         inner = "".join(self.stmt(x, depth + 1) for x in s.stmts)
         return f"{pad}{{\n{inner}{pad}}}\n"
 
-    def _sub(self, s, depth):
+    def loop_guard(self) -> str | None:
+        """A statement each loop body starts with (a dialect's bound on endless
+        loops), or None."""
+        return None
+
+    def _sub(self, s, depth, loop=False):
         """A branch or loop body, always braced."""
         pad = self.indent_unit * depth
         stmts = s.stmts if isinstance(s, ast.Block) else [s]
+        guard = self.loop_guard() if loop else None
         inner = "".join(self.stmt(x, depth + 1) for x in stmts)
+        if guard:
+            inner = f"{self.indent_unit * (depth + 1)}{guard}\n{inner}"
         return f"{{\n{inner}{pad}}}"
 
     def s_If(self, s, depth, pad):
@@ -167,16 +197,25 @@ class Printer:
         return text + "\n"
 
     def s_For(self, s, depth, pad):
-        init = (self.stmt(s.init, 0).strip() if s.init is not None else "") or ";"
+        if isinstance(s.init, ast.Decl) and len(s.init.declarators) > 1:
+            # `for (float a = 0.0, b[2] = ...; ...)`: the declarations in a block of
+            # their own (a C++ declaration cannot mix arr<> and scalar types)
+            inner = self.stmt(s.init, depth + 1) + self._for(s, None, depth + 1)
+            return f"{pad}{{\n{inner}{pad}}}\n"
+        return self._for(s, s.init, depth)
+
+    def _for(self, s, init, depth):
+        pad = self.indent_unit * depth
+        init = (self.stmt(init, 0).strip() if init is not None else "") or ";"
         cond = self.expr(s.cond) if s.cond is not None else ""
         step = self.expr(s.step) if s.step is not None else ""
-        return f"{pad}for ({init} {cond}; {step}) {self._sub(s.body, depth)}\n"
+        return f"{pad}for ({init} {cond}; {step}) {self._sub(s.body, depth, True)}\n"
 
     def s_While(self, s, depth, pad):
-        return f"{pad}while ({self.expr(s.cond)}) {self._sub(s.body, depth)}\n"
+        return f"{pad}while ({self.expr(s.cond)}) {self._sub(s.body, depth, True)}\n"
 
     def s_DoWhile(self, s, depth, pad):
-        return f"{pad}do {self._sub(s.body, depth)} while ({self.expr(s.cond)});\n"
+        return f"{pad}do {self._sub(s.body, depth, True)} while ({self.expr(s.cond)});\n"
 
     def s_Break(self, s, depth, pad):
         return f"{pad}break;\n"
@@ -259,6 +298,15 @@ class Printer:
         return ", ".join(self.expr(x, P_SEQ) for x in e.exprs), P_SEQ
 
 
+def fresh_run(make, method: str):
+    """(printer, printer.method()) for a new printer make(), with all the recursion
+    the shader's nesting needs (deep.run; each attempt gets its own printer)."""
+    def attempt():
+        p = make()
+        return p, getattr(p, method)()
+    return deep.run(attempt)
+
+
 def _identifiers(items) -> set:
     """Every identifier the snippet itself uses (so that renaming avoids them)."""
     out = set()
@@ -270,14 +318,17 @@ def _identifiers(items) -> set:
     return out
 
 
+def lvalue_root(e):
+    """The variable an l-value writes (`a` of `a[i].yz`)."""
+    while isinstance(e, (ast.Field, ast.Index)):
+        e = e.base
+    return e
+
+
 def written_globals(program) -> set:
     """ids of the global symbols some function assigns, increments or passes as out."""
     out = set()
-
-    def root(e):
-        while isinstance(e, (ast.Field, ast.Index)):
-            e = e.base
-        return e
+    root = lvalue_root
 
     for f in program.functions.values():
         for n in ast.walk(f.body):
