@@ -189,7 +189,7 @@ def _cli(*args):
 
 
 def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
-    """The CLI table and JSON: every backend a row; Mesa within the float32 noise
+    """The CLI table and JSON: every backend a row; Mesa and the host C++ build within the float32 noise
     (times a small factor) outside the undefined region, and where it disagrees the
     disagreement is traced to the finding (llvmpipe's pow of a negative base from a
     uniform exponent is NaN, SwiftShader's is |x|^y)."""
@@ -203,7 +203,6 @@ def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
     rows = {b["backend"]: b for b in report["backends"]}
     assert list(rows) == ["evaluator float32", "evaluator float64", "Mesa GL",
                           "CUDA as host C++", "Chromium GLSL ES"]
-    assert "translate" in rows["CUDA as host C++"]["skipped"]
     if "skipped" in rows["Mesa GL"]:
         if gl.gl_required():
             pytest.fail(rows["Mesa GL"]["skipped"])
@@ -215,7 +214,13 @@ def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
     assert f["reaches_output"]
     assert mesa["traced_to"] == {f["where"]: mesa["disagree_in_undefined"]} or \
         mesa["disagree_in_undefined"] == 0
-    assert set(f["backends"]) == set(rows) and f["backends"]["CUDA as host C++"] is None
+    assert set(f["backends"]) == set(rows)
+    from brdfexplorer_export.backends import host
+    cuda = rows["CUDA as host C++"]
+    if host.compiler() is not None:   # CI has g++ or clang++
+        assert "skipped" not in cuda, cuda
+        assert cuda["times_noise_floor"] < 16 and cuda["disagree_unexplained"] == 0
+        assert f["backends"]["CUDA as host C++"] is not None
     assert fig.stat().st_size > 1000
     if os.environ.get("BRDFX_REQUIRE_BROWSER") == "1":
         chrome = rows["Chromium GLSL ES"]

@@ -11,8 +11,9 @@ every backend compared.
    the other operand order, ...); if the BRDF's value changes on some sample, the
    undefined value reaches the output, otherwise it is contained (masked by a later
    max(0, ...), a select, or a branch not taken).
-2. Backends: the evaluator in float32 and float64, Mesa (GL), the GLSL ES translation
-   in headless Chromium, on the same samples. Per backend: the largest difference from
+2. Backends: the evaluator in float32 and float64, Mesa (GL), the CUDA translation
+   built as host C++ (backends/host.py), the GLSL ES translation in headless
+   Chromium, on the same samples. Per backend: the largest difference from
    the float64 evaluator outside the undefined regions (the samples where a finding
    happens) against the file's float32 noise floor (float32 evaluator vs float64),
    and the samples where it disagrees with the float64 evaluator, each traced to a
@@ -162,8 +163,7 @@ def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
     if "gl" in others:
         rows.append(("Mesa GL", *_gl_runs(bf, plan)))
     if "cuda-host" in others:
-        rows.append(("CUDA as host C++", None, "the host C++ translation (brdfx "
-                     "translate --to cuda --host) is not part of this version"))
+        rows.append(("CUDA as host C++", *_host_runs(brdf, plan)))
     if "browser" in others:
         rows.append(("Chromium GLSL ES", *_browser_runs(brdf, plan)))
     return rows
@@ -177,6 +177,22 @@ def _gl_runs(bf, plan):
     except BrdfxError as exc:   # Mesa refuses the file: a result of its own
         return None, f"does not compile: {exc}"
     return _runs(lambda L, V, s: gl.evaluate(L, V, params=s), plan), None
+
+
+def _host_runs(brdf, plan):
+    """The CUDA translation built as host C++ (`brdfx translate --to cuda --host`)."""
+    from ..backends import host
+    from ..glsl import emit
+    if host.compiler() is None:
+        return None, "no C++ compiler (install clang or g++, or set BRDFX_CXX)"
+    try:
+        lib = host.build([emit.translate(brdf, "cuda", host=True)])
+    except BrdfxError as exc:   # not translatable, or the compiler refuses it
+        return None, f"does not build: {exc}"
+    dirs = host.directions(plan.L, plan.V)
+    return [host.call(lib, "brdfx_eval", dirs,
+                      host.parameter_values(brdf.parameters, s)).astype(np.float64)
+            for _, s in plan.settings], None
 
 
 def _browser_runs(brdf, plan):
