@@ -79,10 +79,9 @@ def _alt(name, f, args, r):
 class Site:
     """One place in the shader where an undefined case can happen."""
 
-    def __init__(self, key, kind, what, pos, alts, operands=()):
+    def __init__(self, key, kind, what, pos, alts):
         self.key, self.kind, self.what, self.pos = key, kind, what, pos
         self.alts = alts              # names of the alternative results
-        self.operands = operands      # names of the operand values reported
         self.hits = {}                # run -> bool lanes where it happened
         self.first = {}               # run -> (lane, operand values there)
 
@@ -100,10 +99,9 @@ class Site:
 
 
 def _at(v, k):
+    """The value of lane k of a lane array (a uniform one has a single lane)."""
     v = np.asarray(v)
-    x = v[..., k if v.shape[-1] > 1 else 0]
-    x = x.tolist()
-    return x
+    return v[..., k if v.shape[-1] > 1 else 0].tolist()
 
 
 def _lanes(cond, n):
@@ -154,10 +152,10 @@ class Tracker:
         self.run = run
         self.written.clear()
 
-    def site(self, node, kind, what, alts, operands=()):
+    def site(self, node, kind, what, alts):
         key = id(node)
         if key not in self.sites:
-            self.sites[key] = Site(key, kind, what, node.pos, alts, operands)
+            self.sites[key] = Site(key, kind, what, node.pos, alts)
         return self.sites[key]
 
     def chosen(self, site):
@@ -174,9 +172,10 @@ class TrackingCompiler(Compiler):
         self.t = tracker
         self.index_sites = {}     # id(index expression) -> (Index node, size)
         self.uninit = set()       # local symbols declared without initialiser
-        self.store_depth = 0
-        self.inner = 0
-        self.summaries = {}
+        self.store_depth = 0      # > 0 while compiling the parts of an l-value
+        self.inner = 0            # > 0 inside a tracked read (its base is not one)
+        self.summaries = {}       # function key -> (globals read, globals written)
+        self.reverse = None       # the node compiled with its operands reversed
 
     # ------------------------------------------------ the frame of a running site
     def expr(self, e):
@@ -227,8 +226,7 @@ class TrackingCompiler(Compiler):
             return f
         cond, what, alts = dom
         name = f"{op}(...)" if isinstance(node, ast.Call) else f"int {op}"
-        site = self.t.site(node, key, f"{name}: {what}", alts,
-                           operands=("operands",))
+        site = self.t.site(node, key, f"{name}: {what}", alts)
         tracker = self.t
 
         def tracked(*args):
@@ -308,7 +306,7 @@ class TrackingCompiler(Compiler):
         c = self._expr(ie)
         self.index_sites[id(ie)] = (e, size)
         site = self.t.site(e, "index", f"index out of range [0, {size - 1}]",
-                           INDEX_ALTS, operands=("index",))
+                           INDEX_ALTS)
         tracker = self.t
 
         def index(fr):
@@ -375,7 +373,7 @@ class TrackingCompiler(Compiler):
         if sel == "const":
             sel = int(self.folded(e.index).reshape(-1)[0])
         site = self.t.site(e, "uninitialised", f"local {sym.name!r} read before written",
-                           READ_ALTS, operands=())
+                           READ_ALTS)
         slot, tracker = sym.slot, self.t
 
         def read(fr):
@@ -500,7 +498,7 @@ class TrackingCompiler(Compiler):
         return super().expr(e)
 
     def operands(self, exprs):
-        rev = getattr(self, "reverse", None)
+        rev = self.reverse
         if rev is None or not isinstance(rev, (ast.Call, ast.Constructor)) or \
                 not any(x is y for x in exprs for y in rev.args):
             return super().operands(exprs)
