@@ -228,7 +228,7 @@ def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
         assert chrome["disagree_unexplained"] == 0
         assert chrome["disagree_in_undefined"] > 0   # |x|^y where llvmpipe gives NaN
     # --strict: a finding that reaches the output fails
-    r = _cli(path, "--portability", "--quick", "--strict")
+    r = _cli(path, "--portability", "--quick", "--strict", "--skip-backend", "browser")
     assert r.returncode == 1 and r.stdout.strip().endswith(
         "undefined at 1 place (1 reaches the output)"), r.stdout
     assert "side.brdf:" in r.stdout and "pow" in r.stdout
@@ -236,10 +236,13 @@ def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
 
 def test_portable_file_strict_passes_and_bad_options(tmp_path):
     path = write(tmp_path, "fine", "return vec3(max(dot(N, L), 0.0));")
-    r = _cli(path, "--portability", "--quick", "--strict")
+    r = _cli(path, "--portability", "--quick", "--strict", "--skip-backend", "browser")
     assert r.returncode == 0 and r.stdout.strip().endswith("portable"), r.stdout
     r = _cli(path, "--quick")
     assert r.returncode == 2 and "--portability" in r.stderr
+    r = _cli(path, "--portability", "-o", str(tmp_path / "where.txt"))
+    assert r.returncode == 2 and r.stderr.startswith("brdfx: error:") \
+        and "where.txt" in r.stderr and not (tmp_path / "where.txt").exists()
 
 
 REF = os.environ.get("BRDFX_REFERENCE_BRDFS")
