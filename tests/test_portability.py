@@ -240,6 +240,8 @@ def test_portable_file_strict_passes_and_bad_options(tmp_path):
     assert r.returncode == 0 and r.stdout.strip().endswith("portable"), r.stdout
     r = _cli(path, "--quick")
     assert r.returncode == 2 and "--portability" in r.stderr
+    r = _cli(path, "--portability", "--backend", "gl")
+    assert r.returncode == 2 and "--backend" in r.stderr and r.stdout == ""
     r = _cli(path, "--portability", "-o", str(tmp_path / "where.txt"))
     assert r.returncode == 2 and r.stderr.startswith("brdfx: error:") \
         and "where.txt" in r.stderr and not (tmp_path / "where.txt").exists()

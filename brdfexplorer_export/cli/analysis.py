@@ -112,6 +112,11 @@ def run_check(args) -> int:
 
 
 def _run_portability(args) -> int:
+    if args.param or args.only or args.skip or args.mode != "auto" \
+            or args.backend != "numpy":
+        raise BrdfxError("--portability samples its own settings and runs every "
+                         "backend: --param, --only, --skip, --mode and --backend do "
+                         "not apply (--skip-backend leaves one out)")
     if args.output:
         plots.check_output(args.output, args.force)
     others = [b for b in portability.OTHERS if b not in args.skip_backend]
