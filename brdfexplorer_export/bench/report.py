@@ -118,8 +118,8 @@ def write_outputs(res: dict, folder: str, json_path: str | None) -> list[str]:
     command's outputs.Plan has checked every path (and approved it under --force)."""
     written = []
     text = format_tables(res)
-    head = f"# {res['generator']}, {res['date']}, {res['renderer']}\n"
-    outputs.write(os.path.join(folder, "timing.txt"), head + text + "\n")
+    note = f"brdfx bench, {res['date']}, {res['renderer']}"
+    outputs.write(os.path.join(folder, "timing.txt"), outputs.table(text + "\n", note))
     written.append(os.path.join(folder, "timing.txt"))
     st = [stability.format_matrix(res["stability"], p) for p in ("float32", "float64")]
     st.append(stability.format_matrix(res["stability"], "float32", "epicenter_max_rel"))
@@ -130,7 +130,8 @@ def write_outputs(res: dict, folder: str, json_path: str | None) -> list[str]:
         if text:
             st.append(text)
     st.append(stability.format_monomial(res["monomial"]))
-    outputs.write(os.path.join(folder, "stability.txt"), head + "\n\n".join(st) + "\n")
+    outputs.write(os.path.join(folder, "stability.txt"),
+                  outputs.table("\n\n".join(st) + "\n", note))
     written.append(os.path.join(folder, "stability.txt"))
     data = outputs.to_json(res)
     outputs.write(os.path.join(folder, "timing.json"), data)

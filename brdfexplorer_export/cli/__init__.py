@@ -1,8 +1,8 @@
-"""The `brdfx` command: subcommands, one-line errors, exit status 0 / 1 / 2 / 130.
+"""The `brdfx` command: subcommands, one-line errors, exit status 0 / 1 / 2 / 130 / 143.
 
 Exit status everywhere: 0 success, 1 a check or a selection failed, 2 a usage or input
-error (one line: `brdfx: error: FILE:LINE:COLUMN: message`), 130 interrupted (one
-line). Each command group is a module of this package with `add_commands(subparsers)`
+error (one line: `brdfx: error: FILE:LINE:COLUMN: message`), 130 interrupted (Ctrl-C),
+143 terminated (SIGTERM), each one line (process.py). Each command group is a module of this package with `add_commands(subparsers)`
 (COMMAND_MODULES); `brdfx demo` runs DEMO_STEPS, each `(out_dir, args, plan) -> summary
 lines`, under one outputs.Plan. Only argparse and printing live in cli/; nothing outside
 it imports it. Heavy modules are imported after the interrupt handler is in place.
@@ -61,6 +61,19 @@ def run_demo(args) -> int:
 
 
 def main(argv=None) -> int:
+    from .process import Terminated, guarded
+    with guarded():
+        try:
+            return _run(argv)
+        except KeyboardInterrupt:
+            print("brdfx: interrupted", file=sys.stderr)
+            return 130
+        except Terminated:
+            print("brdfx: terminated", file=sys.stderr)
+            return 143
+
+
+def _run(argv) -> int:
     try:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
@@ -70,13 +83,15 @@ def main(argv=None) -> int:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
             return int(exc.code or 0)
-        return int(args.func(args) or 0)
+        from .. import outputs
+        # one plan per command: no write of it may replace one of its input files
+        inputs = [getattr(args, k, None) for k in ("file", "brdfs")] + list(
+            getattr(args, "files", None) or ())
+        with outputs.Plan(getattr(args, "force", False), inputs=inputs):
+            return int(args.func(args) or 0)
     except BrdfxError as exc:
         print(f"brdfx: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("brdfx: interrupted", file=sys.stderr)
-        return 130
     except MemoryError:
         print("brdfx: error: out of memory (fewer samples, a smaller --size?)",
               file=sys.stderr)

@@ -118,7 +118,7 @@ def demo_claims(out_dir, args, plan) -> list[str]:
     js = os.path.join(out_dir, "paper_claims.json")
     plan.check(txt, js)
     rows = claims.compute(src)
-    plan.write(txt, f"# {outputs.GENERATOR}\n" + claims.format_table(rows, src) + "\n")
+    plan.write(txt, outputs.table(claims.format_table(rows, src) + "\n", "brdfx paper"))
     plan.write(js, outputs.to_json({"claims": rows}))
     held = sum(r["holds"] for r in rows)
     return [f"paper's claims: {held} of {len(rows)} hold (claims and definitions in {txt}, "

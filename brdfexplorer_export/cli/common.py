@@ -37,6 +37,14 @@ def _json_file(text: str) -> str:
     return text
 
 
+def file_name(text: str) -> str:
+    """argparse type: a file name (--name), never a path."""
+    try:
+        return outputs.name(text, "")
+    except BrdfxError as exc:
+        raise argparse.ArgumentTypeError(exc.message) from None
+
+
 def add_json(p, what: str = "machine-readable output") -> None:
     p.add_argument("--json", nargs="?", const=outputs.STDOUT, default=None, metavar="FILE",
                    type=_json_file,

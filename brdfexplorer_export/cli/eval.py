@@ -93,8 +93,7 @@ def run_eval(args) -> int:
             "params": {p.name: params.get(p.name, p.default) for p in brdf.parameters},
             "columns": header, "rows": data}, indent=None)
     else:
-        # a file gets a marker line, so that brdfx may replace its own output (outputs.py)
-        lines = [f"# {outputs.GENERATOR}: {args.file}"] if out not in (None, outputs.STDOUT) else []
+        lines = []
         if args.csv:
             lines.append(",".join(header))
             lines += [",".join(_csv(x) for x in row) for row in data]
@@ -102,6 +101,8 @@ def run_eval(args) -> int:
             lines.append(" ".join(f"{h:>12s}" for h in header))
             lines += [" ".join(f"{x:12.6g}" for x in row) for row in data]
         text = "\n".join(lines) + "\n"
+        if out not in (None, outputs.STDOUT):   # a file gets the marker line (outputs.py)
+            text = outputs.table(text, f"brdfx eval {args.file}".replace("\n", " "))
     outputs.write(out or outputs.STDOUT, text, args.force)
     return 0
 

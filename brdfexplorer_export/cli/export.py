@@ -10,7 +10,7 @@ from ..brdf import export
 from ..errors import BrdfxError
 from ..lobes import closed_forms
 from . import bench as bench_cli
-from .common import add_force, add_json, write_json
+from .common import add_force, add_json, file_name, write_json
 
 TABLE_N = (1, 2, 25, 256, 1000)
 
@@ -33,7 +33,7 @@ def add_commands(sub) -> None:
                    help="stable (default) or the paper's monomial form")
     p.add_argument("--argument", choices=("NdotH", "RdotV"),
                    help="default lobe argument (default: the method's own)")
-    p.add_argument("--name", help="file stem when exporting one method")
+    p.add_argument("--name", type=file_name, help="file stem when exporting one method")
     p.add_argument("-o", "--output", default="brdfs", help="output folder (default brdfs)")
     add_force(p)
     p.add_argument("--check", action="store_true",

@@ -84,8 +84,8 @@ def run_fit(args) -> int:
                                .replace("=", ""))
     paths = export.write_specs([spec], args.output, force=args.force)
     txt = outputs.write(os.path.join(args.output, spec.stem + ".txt"),
-                        f"# {outputs.GENERATOR} (brdfx fit): "
-                        f"{request_line(args, lo, hi, tol)}\n{table}\n", force=args.force)
+                        outputs.table(f"{table}\n", "brdfx fit: "
+                                      + request_line(args, lo, hi, tol)), force=args.force)
     if not to_stdout:
         print(f"wrote {paths[0]} and {txt}")
     return 0

@@ -19,7 +19,7 @@ from .. import outputs  # noqa: E402
 from ..errors import BrdfxError  # noqa: E402
 from . import framing  # noqa: E402
 
-MARK = f"brdfx ({outputs.GENERATOR})"
+MARK = outputs.GENERATOR
 FORMATS = (".png", ".svg", ".pdf")
 _META_KEY = {".png": "Software", ".svg": "Creator", ".pdf": "Creator"}
 

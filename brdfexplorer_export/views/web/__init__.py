@@ -94,10 +94,11 @@ def json_for_script(data) -> str:
 def page_html(paths) -> str:
     script = _asset("page.js")
     digest = base64.b64encode(hashlib.sha256(script.encode("utf-8")).digest()).decode()
-    values = {"BRDFX_GENERATOR": GENERATOR, "BRDFX_SCRIPT_HASH": f"sha256-{digest}",
+    values = {"BRDFX_GENERATOR": outputs.SEALED, "BRDFX_SCRIPT_HASH": f"sha256-{digest}",
               "BRDFX_DATA": json_for_script(page_data(paths)), "BRDFX_SCRIPT": script}
     # one pass over the template: inserted text (a file's data) is never rescanned
-    return re.sub(r"BRDFX_[A-Z_]+", lambda m: values[m.group(0)], _asset("page.html"))
+    page = re.sub(r"BRDFX_[A-Z_]+", lambda m: values[m.group(0)], _asset("page.html"))
+    return outputs.seal(page)     # the output policy's marker (outputs.py)
 
 
 def write_view(files, out_path, force: bool = False, plan=None) -> str:
