@@ -348,14 +348,19 @@ class Plan:
         self._tokens.append(_ACTIVE.set(self))
         return self
 
+    def undo(self) -> None:
+        """Remove the folders this plan created that are still empty."""
+        for p in reversed(self.created):
+            try:
+                os.rmdir(p)
+            except OSError:    # not empty (or gone): it is kept
+                pass
+        self.created = []
+
     def __exit__(self, kind, exc, tb):
         _ACTIVE.reset(self._tokens.pop())
         if kind is not None and not self._tokens:
-            for p in reversed(self.created):
-                try:
-                    os.rmdir(p)
-                except OSError:    # not empty (or gone): it is kept
-                    pass
+            self.undo()
         return False
 
 

@@ -81,10 +81,13 @@ def check_tolerance(tolerance: float) -> None:
 MAX_FIT_TABLE = 128      # fitted members' tables: each entry is a minimax fit
 
 
-def candidate_variants(lo: float, hi: float, fitted: bool = True) -> list[Candidate]:
+def candidate_variants(lo: float, hi: float, fitted: bool = True,
+                       unique: bool = True) -> list[Candidate]:
     """Every registry method x form x delivery that could serve n in [lo, hi], and
     (with fitted) the fitted family members of lobes.FITTED_CANDIDATES; those that
-    cannot serve are returned already dropped, with the reason."""
+    cannot serve are returned already dropped, with the reason. unique=False keeps
+    the candidates whose GLSL repeats another's (no GLSL is made: the quick list of
+    what a selection might pick, whose output paths are checked before the work)."""
     check_range(lo, hi)
     out = []
     methods = list(lobes.METHODS)
@@ -126,7 +129,7 @@ def candidate_variants(lo: float, hi: float, fitted: bool = True) -> list[Candid
             for d in deliveries:
                 v = Variant(m.name, d)
                 out.append(Candidate(v, v.id))
-    return _drop_duplicates(out)
+    return _drop_duplicates(out) if unique else out
 
 
 def _drop_duplicates(cands: list[Candidate]) -> list[Candidate]:

@@ -199,10 +199,11 @@ def write_specs(specs, out_dir, *, force: bool = False, plan=None) -> list[str]:
     before anything is written."""
     with (plan or outputs.Plan(force)) as plan:
         plan.folder(out_dir)
-        texts = [(os.path.join(os.fspath(out_dir), outputs.name(s.filename, "file name")),
-                  render(s)) for s in specs]
-        plan.check(*(p for p, _ in texts))
-        return [plan.write(p, text) for p, text in texts]
+        paths = [os.path.join(os.fspath(out_dir), outputs.name(s.filename, "file name"))
+                 for s in specs]
+        plan.check(*paths)
+        texts = [render(s) for s in specs]      # all made before the first write
+        return [plan.write(p, text) for p, text in zip(paths, texts)]
 
 
 def check_specs(specs, out_dir) -> list[str]:

@@ -4,7 +4,8 @@ Exit status everywhere: 0 success, 1 a check or a selection failed, 2 a usage or
 error (one line: `brdfx: error: FILE:LINE:COLUMN: message`), 130 interrupted (Ctrl-C),
 143 terminated (SIGTERM), each one line (process.py). Each command group is a module of this package with `add_commands(subparsers)`
 (COMMAND_MODULES); `brdfx demo` runs DEMO_STEPS, each `(out_dir, args, plan) -> summary
-lines`, under one outputs.Plan. Only argparse and printing live in cli/; nothing outside
+lines` with the list of files it writes, `(out_dir) -> paths`, under one outputs.Plan
+that checks all of them before any step runs. Only argparse and printing live in cli/; nothing outside
 it imports it. Heavy modules are imported after the interrupt handler is in place.
 """
 from __future__ import annotations
@@ -19,8 +20,11 @@ from ..errors import BrdfxError
 
 COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view")
 
-DEMO_STEPS = (("export", "demo_step"), ("analysis", "demo_figures"),
-              ("analysis", "demo_claims"), ("view", "demo_step"), ("bench", "demo_step"))
+DEMO_STEPS = (("export", "demo_step", "demo_outputs"),
+              ("analysis", "demo_figures", "figure_outputs"),
+              ("analysis", "demo_claims", "claims_outputs"),
+              ("view", "demo_step", "demo_outputs"),
+              ("bench", "demo_step", "demo_outputs"))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -50,12 +54,15 @@ def run_demo(args) -> int:
     import os
     from .. import outputs
     out = args.output
+    steps = [(importlib.import_module(f".{module}", __package__), func, files)
+             for module, func, files in DEMO_STEPS]
     with outputs.Plan(args.force) as plan:
-        plan.folder(out)
+        for path in (p for module, _, files in steps for p in getattr(module, files)(out)):
+            plan.folder(os.path.dirname(path))   # every path checked before any work
+            plan.check(path)
         lines = [f"brdfx demo {__version__}: output in {os.path.abspath(out)}"]
-        for module, func in DEMO_STEPS:
-            step = getattr(importlib.import_module(f".{module}", __package__), func)
-            lines += step(out, args, plan)
+        for module, func, _ in steps:
+            lines += getattr(module, func)(out, args, plan)
     print("\n".join(lines))
     return 0
 

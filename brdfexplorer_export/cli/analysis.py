@@ -105,6 +105,15 @@ def _demo_source(out_dir):
     return measure.source(os.path.join(out_dir, "brdfs"), "numpy")
 
 
+def figure_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "figures", f"{name}.png") for name in figures.NAMES]
+
+
+def claims_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "paper_claims.txt"),
+            os.path.join(out_dir, "paper_claims.json")]
+
+
 def demo_figures(out_dir, args, plan) -> list[str]:
     folder = os.path.join(out_dir, "figures")
     lines = figures.figures(_demo_source(out_dir), folder, "png", plan)
@@ -114,8 +123,7 @@ def demo_figures(out_dir, args, plan) -> list[str]:
 def demo_claims(out_dir, args, plan) -> list[str]:
     """Write paper_claims.txt and paper_claims.json into the demo folder."""
     src = _demo_source(out_dir)
-    txt = os.path.join(out_dir, "paper_claims.txt")
-    js = os.path.join(out_dir, "paper_claims.json")
+    txt, js = claims_outputs(out_dir)
     plan.check(txt, js)
     rows = claims.compute(src)
     plan.write(txt, outputs.table(claims.format_table(rows, src) + "\n", "brdfx paper"))

@@ -104,9 +104,13 @@ def bench_targets(asked) -> tuple[str, list[str]]:
 DEMO_GPU_TARGETS = ("gfx1100", "sm_90")   # RDNA3 and Hopper: one AMD, one NVIDIA
 
 
+def demo_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "bench", n) for n in report.OUTPUTS]
+
+
 def demo_step(out_dir, args, plan) -> list[str]:
     folder = plan.folder(os.path.join(out_dir, "bench"))
-    plan.check(*(os.path.join(folder, n) for n in report.OUTPUTS))
+    plan.check(*demo_outputs(out_dir))
     avail = isa.available_targets()
     gpus = [t for t in DEMO_GPU_TARGETS if avail[t] is None]
     res = runs.run_measurements("llvmpipe", gpu_targets=gpus, quick=True,
@@ -201,6 +205,16 @@ def reject_select_options(args) -> None:
             if getattr(args, o, None) not in (None, False)]
     if used:
         raise BrdfxError(f"{', '.join('--' + o for o in used)} only work with --auto")
+
+
+def auto_paths(args) -> list[str]:
+    """Every file `export --auto` might write (one per candidate that could win)."""
+    lo, hi = args.n_range or (1.0, 256.0)
+    sel.check_range(lo, hi)
+    return sorted({os.path.join(args.output, sel.export_spec(c.variant, lo, hi, args.name,
+                                                             args.argument).filename)
+                   for c in sel.candidate_variants(lo, hi, unique=False)
+                   if c.variant is not None})
 
 
 def auto_specs(args):

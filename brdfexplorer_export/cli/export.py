@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 
-from .. import lobes
+from .. import lobes, outputs
 from ..brdf import export
 from ..errors import BrdfxError
 from ..lobes import closed_forms
@@ -79,6 +79,17 @@ def selected_specs(args) -> list[export.ExportSpec]:
 
 def run_export(args) -> int:
     if args.auto:
+        if not args.check:    # any candidate can win: check every file it might write
+            with outputs.Plan(args.force) as plan:
+                plan.folder(args.output)
+                plan.check(*bench_cli.auto_paths(args))
+                specs = bench_cli.auto_specs(args)
+                if specs is None:
+                    plan.undo()
+                    return 1
+                for path in export.write_specs(specs, args.output, plan=plan):
+                    print(f"wrote {path}")
+                return 0
         specs = bench_cli.auto_specs(args)
         if specs is None:
             return 1
@@ -137,6 +148,10 @@ def run_coefficients(args) -> int:
     else:
         print(format_coefficient_table(rows))
     return 0
+
+
+def demo_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "brdfs", s.filename) for s in export.standard_specs()]
 
 
 def demo_step(out_dir, args, plan) -> list[str]:

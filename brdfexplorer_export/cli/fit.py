@@ -58,14 +58,33 @@ def tolerance_of(args) -> float:
 
 
 def run_fit(args) -> int:
-    from ..bench import timing
     lo, hi = (args.n, args.n) if args.n is not None else tuple(args.n_range)
     check_range(lo, hi)
     if lo < 1.0:
         raise BrdfxError(f"n must be >= 1, got {lo:g}")
     tol = tolerance_of(args)
-    if args.json:
-        outputs.resolve(args.json, args.force)
+    with outputs.Plan(args.force) as plan:
+        # every file fit might write is checked before the work: any candidate can win
+        plan.folder(args.output)
+        plan.check(None if args.json == outputs.STDOUT else args.json,
+                   *(p for c in choose.candidate_variants(lo, hi, unique=False)
+                     if c.variant is not None for p in _paths(args.output, c)))
+        status = _fit(args, lo, hi, tol, plan)
+        if status:
+            plan.undo()          # nothing written: the folder it made goes again
+        return status
+
+
+def _stem(cand) -> str:
+    return "fit_" + cand.label.replace("/", "_").replace(":", "_").replace("=", "")
+
+
+def _paths(folder, cand) -> list[str]:
+    return [os.path.join(folder, _stem(cand) + ext) for ext in (".brdf", ".txt")]
+
+
+def _fit(args, lo, hi, tol, plan) -> int:
+    from ..bench import timing
     ctx = timing.device_context("llvmpipe")
     progress = Progress()
     cands, winner, metric = fit.run(
@@ -80,14 +99,12 @@ def run_fit(args) -> int:
         print(table)
     if winner is None:
         return 1
-    spec = winner.variant.spec("fit_" + winner.label.replace("/", "_").replace(":", "_")
-                               .replace("=", ""))
-    paths = export.write_specs([spec], args.output, force=args.force)
-    txt = outputs.write(os.path.join(args.output, spec.stem + ".txt"),
-                        outputs.table(f"{table}\n", "brdfx fit: "
-                                      + request_line(args, lo, hi, tol)), force=args.force)
+    brdf, txt = _paths(args.output, winner)
+    export.write_specs([winner.variant.spec(_stem(winner))], args.output, plan=plan)
+    plan.write(txt, outputs.table(f"{table}\n", "brdfx fit: "
+                                  + request_line(args, lo, hi, tol)))
     if not to_stdout:
-        print(f"wrote {paths[0]} and {txt}")
+        print(f"wrote {brdf} and {txt}")
     return 0
 
 

@@ -40,12 +40,16 @@ def run_view(args) -> int:
     return 0
 
 
+def demo_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "view.html")]
+
+
 def demo_step(out_dir, args, plan) -> list[str]:
     """The page for the files the demo exported (brdfs/), next to its figures."""
     from ..views.web import write_view
     files = sorted(glob.glob(os.path.join(out_dir, "brdfs", "*.brdf")))
     if not files:
         return []
-    path = write_view(files, os.path.join(out_dir, "view.html"), plan=plan)
+    path = write_view(files, demo_outputs(out_dir)[0], plan=plan)
     return [f"browser view of the {len(files)} files: {path} (open it in a browser "
             "with WebGL2)"]
