@@ -1,0 +1,160 @@
+"""README says only what is true: every `brdfx ...` command line it shows runs, and its
+counts and lists of files come from the tree.
+
+README is parsed when the test runs, so whatever commands it holds are the ones run.
+What counts as a command line (README's conventions):
+- a code span or a line of a ```sh block that starts with `brdfx ` (a shell line is
+  split at `&&`; `python ...` parts after it run too);
+- a span with synopsis notation (`[ ] | { } ...`, an upper-case placeholder such as
+  FILE, DIR, N, T) is a synopsis, and a span of `brdfx COMMAND` alone names the
+  command: for both, `brdfx COMMAND --help` must work;
+- a command line must exit 0, unless the text right after it says `(exit N)` or
+  `exits N`; it runs in a temporary folder holding a copy of brdfs/, in-process through
+  brdfexplorer_export.cli.main, with `--quick` added where the command has that flag
+  and a small `--samples` where it takes one;
+- SLOW names the commands run elsewhere in the suite instead, and why.
+"""
+import contextlib
+import glob
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from brdfexplorer_export import cli
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+README = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+BRDFS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "brdfs", "*.brdf")))
+CORPUS = glob.glob(os.path.join(ROOT, "tests", "glsl_corpus", "*.brdf"))
+
+# commands the suite runs in full elsewhere (a minute or more each)
+SLOW = {
+    "brdfx demo": "tests/test_export.py runs `brdfx demo` in full and checks its output",
+}
+_SYNOPSIS = re.compile(r"[\[\]|{}]|\.\.\.|(?<![\w.-])[A-Z][A-Z_0-9]*(?![\w])")
+_EXIT = re.compile(r"\A[^.;`]{0,60}?\(?exits? (?:status )?(\d+)")
+
+
+def _spans():
+    """(command text, the README text right after it) of every brdfx code span and
+    ```sh block line."""
+    out = []
+    for block in re.finditer(r"```sh\n(.*?)```", README, re.S):
+        for line in block.group(1).splitlines():
+            line = line.split("#")[0]
+            for part in line.split("&&"):
+                if part.strip().startswith("brdfx "):
+                    out.append((part.strip(), ""))
+    text = re.sub(r"```.*?```", "", README, flags=re.S)
+    for m in re.finditer(r"`([^`]+)`", text):
+        span = " ".join(m.group(1).split())
+        if span.startswith("brdfx "):
+            out.append((span.replace("\\|", "|"), text[m.end():m.end() + 80]))
+    return out
+
+
+def _classify():
+    runs, helps = {}, set()
+    for span, after in _spans():
+        shell = [p.strip() for p in span.split("&&")]
+        words = shell[0].split()
+        if len(words) == 2 or _SYNOPSIS.search(shell[0]):
+            if words[1] != "--help":
+                helps.add(words[1])
+                continue
+        m = _EXIT.match(after)
+        runs.setdefault(span, int(m.group(1)) if m else 0)
+    return runs, sorted(helps)
+
+
+RUNS, HELPS = _classify()
+
+
+def _quick(argv):
+    """--quick where the command has it; a small --samples where it takes one."""
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command").choices[argv[0]]
+    opts = {o for a in sub._actions for o in a.option_strings}
+    if "--quick" in opts and "--quick" not in argv:
+        argv = argv + ["--quick"]
+    if "--samples" in opts and "--samples" not in argv:
+        argv = argv + ["--samples", "hemisphere:64"]
+    return argv
+
+
+@contextlib.contextmanager
+def _in_copy(tmp_path):
+    shutil.copytree(os.path.join(ROOT, "brdfs"), tmp_path / "brdfs")
+    shutil.copytree(os.path.join(ROOT, "tools"), tmp_path / "tools")
+    old = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        yield
+    finally:
+        os.chdir(old)
+
+
+def test_readme_shows_commands():
+    assert len(RUNS) >= 5 and "eval" in HELPS     # the parse found what README holds
+
+
+@pytest.mark.parametrize("command", sorted(RUNS))
+def test_every_readme_command_runs(command, tmp_path, capsys):
+    if command in SLOW:
+        pytest.skip(SLOW[command])
+    expected = RUNS[command]
+    parts = [shlex.split(p) for p in command.split("&&")]
+    with _in_copy(tmp_path):
+        for i, words in enumerate(parts):
+            words = [w for x in words for w in (sorted(glob.glob(x)) or [x])]
+            if words[0] == "brdfx":
+                status = cli.main(_quick(words[1:]))
+                err = capsys.readouterr().err
+            else:
+                r = subprocess.run([sys.executable] + words[1:], capture_output=True,
+                                   text=True, env=dict(os.environ, PYTHONPATH=ROOT))
+                status, err = r.returncode, r.stderr
+            assert status == (expected if i == len(parts) - 1 else 0), (command, err)
+
+
+@pytest.mark.parametrize("command", HELPS)
+def test_every_command_readme_names_exists(command, capsys):
+    assert cli.main([command, "--help"]) == 0
+    assert capsys.readouterr().out.startswith(f"usage: brdfx {command}")
+
+
+# ---------------------------------------------------------------- counts and lists
+
+_WORDS = {"two": 2, "three": 3, "four": 4, "five": 5}
+
+
+def _counts(pattern):
+    return [int(_WORDS.get(m.group(1), m.group(1)))
+            for m in re.finditer(pattern, " ".join(README.split()))]
+
+
+def test_readme_counts_of_brdfs_are_the_tree():
+    said = _counts(r"\b(\d+|two|three|four|five) files (?:of|in) `brdfs/`")
+    assert said, "README states how many files brdfs/ holds"
+    assert set(said) == {len(BRDFS)}, said
+
+
+def test_readme_count_of_the_test_corpus_is_the_tree():
+    said = _counts(r"\b(\d+) test shaders written for this project \(`tests/glsl_corpus/`")
+    assert said == [len(CORPUS)]
+
+
+def test_readme_file_table_lists_brdfs_exactly():
+    section = README.split("## The files in `brdfs/`")[1].split("\n## ")[0]
+    rows = [line for line in section.splitlines() if line.startswith("| `")]
+    named = [n for row in rows for n in re.findall(r"`([^`]+\.brdf)`", row.split("|")[1])]
+    patterns = [re.compile("^" + re.escape(n).replace(r"\*", ".*") + "$") for n in named]
+    unlisted = [f for f in BRDFS if not any(p.match(f) for p in patterns)]
+    assert unlisted == []
+    missing = [n for n, p in zip(named, patterns) if not any(p.match(f) for f in BRDFS)]
+    assert missing == []
