@@ -77,8 +77,10 @@ RUNS, HELPS = _classify()
 
 def _quick(argv):
     """--quick where the command has it; a small --samples where it takes one."""
-    parser = cli.build_parser()
-    sub = next(a for a in parser._actions if a.dest == "command").choices[argv[0]]
+    commands = next(a for a in cli.build_parser()._actions if a.dest == "command").choices
+    if argv[0] not in commands:        # `brdfx --help`
+        return argv
+    sub = commands[argv[0]]
     opts = {o for a in sub._actions for o in a.option_strings}
     if "--quick" in opts and "--quick" not in argv:
         argv = argv + ["--quick"]

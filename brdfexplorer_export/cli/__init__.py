@@ -2,11 +2,11 @@
 
 Exit status everywhere: 0 success, 1 a check or a selection failed, 2 a usage or input
 error (one line: `brdfx: error: FILE:LINE:COLUMN: message`), 130 interrupted (Ctrl-C),
-143 terminated (SIGTERM), each one line (process.py). Each command group is a module of this package with `add_commands(subparsers)`
-(COMMAND_MODULES); `brdfx demo` runs DEMO_STEPS, each `(out_dir, args, plan) -> summary
-lines` with the list of files it writes, `(out_dir) -> paths`, under one outputs.Plan
-that checks all of them before any step runs. Only argparse and printing live in cli/; nothing outside
-it imports it. Heavy modules are imported after the interrupt handler is in place.
+143 terminated (SIGTERM), each one line (process.py). Each command group is a module
+of this package with `add_commands(subparsers)` (COMMAND_MODULES); `brdfx demo` runs
+DEMO_STEPS, each `(out_dir, args, plan) -> summary lines` with the list of files it
+writes, `(out_dir) -> paths`, under one outputs.Plan that checks all of them before
+any step runs. Only argparse and printing live in cli/; nothing outside it imports it. Heavy modules are imported after the interrupt handler is in place.
 """
 from __future__ import annotations
 
@@ -68,19 +68,13 @@ def run_demo(args) -> int:
 
 
 def main(argv=None) -> int:
-    from .process import Terminated, guarded
-    with guarded():
-        try:
-            return _run(argv)
-        except KeyboardInterrupt:
-            print("brdfx: interrupted", file=sys.stderr)
-            return 130
-        except Terminated:
-            print("brdfx: terminated", file=sys.stderr)
-            return 143
+    from .process import guarded
+    with guarded():    # signal handlers, matplotlib's config folder
+        return _main(argv)
 
 
-def _run(argv) -> int:
+def _main(argv) -> int:
+    from .process import Terminated
     try:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
@@ -99,6 +93,12 @@ def _run(argv) -> int:
     except BrdfxError as exc:
         print(f"brdfx: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("brdfx: interrupted", file=sys.stderr)
+        return 130
+    except Terminated:
+        print("brdfx: terminated", file=sys.stderr)
+        return 143
     except MemoryError:
         print("brdfx: error: out of memory (fewer samples, a smaller --size?)",
               file=sys.stderr)
