@@ -121,6 +121,7 @@ WRITERS = [
     (["polar", BLINN, "-o", "{d}/p.png"], "p.png", True),
     (["sphere", BLINN, "--size", "32", "-o", "{d}/s.svg"], "s.svg", True),
     (["cartesian", BLINN, "-o", "{d}/c.pdf"], "c.pdf", True),
+    (["lobe3d", BLINN, "-o", "{d}/l.png"], "l.png", False),
     (["coefficients", "--json", "{d}/c.json"], "c.json", True),
     (["check", BLINN, "--json", "{d}/c.json"], "c.json", True),
     (["view", BLINN, "--html", "{d}/v.html"], "v.html", True),
