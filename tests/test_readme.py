@@ -11,7 +11,7 @@ What counts as a command line (README's conventions):
 - a command line must exit 0, unless the text right after it says `(exit N)` or
   `exits N`; it runs in a temporary folder holding a copy of brdfs/, in-process through
   brdfexplorer_export.cli.main, with `--quick` added where the command has that flag
-  and a small `--samples` where it takes one;
+  (export: with --auto) and a small `--samples` where it takes one;
 - SLOW names the commands run elsewhere in the suite instead, and why.
 """
 import contextlib
@@ -82,7 +82,8 @@ def _quick(argv):
         return argv
     sub = commands[argv[0]]
     opts = {o for a in sub._actions for o in a.option_strings}
-    if "--quick" in opts and "--quick" not in argv:
+    only_auto = argv[0] == "export" and "--auto" not in argv    # export's --quick is --auto's
+    if "--quick" in opts and "--quick" not in argv and not only_auto:
         argv = argv + ["--quick"]
     if "--samples" in opts and "--samples" not in argv:
         argv = argv + ["--samples", "hemisphere:64"]
@@ -160,3 +161,12 @@ def test_readme_file_table_lists_brdfs_exactly():
     assert unlisted == []
     missing = [n for n, p in zip(named, patterns) if not any(p.match(f) for f in BRDFS)]
     assert missing == []
+
+
+def test_readme_output_blocks_are_what_the_command_prints(capsys):
+    """A fenced block right after "`brdfx ...`:" is that command's output."""
+    blocks = re.findall(r"`(brdfx [^`]+)`:\n\n```\n(.*?)```", README, re.S)
+    assert blocks
+    for command, shown in blocks:
+        assert cli.main(shlex.split(command)[1:]) == 0
+        assert capsys.readouterr().out == shown, command
