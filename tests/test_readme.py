@@ -12,7 +12,8 @@ What counts as a command line (README's conventions):
   `exits N`; it runs in a temporary folder holding a copy of brdfs/, in-process through
   brdfexplorer_export.cli.main, with `--quick` added where the command has that flag
   (export: with --auto) and a small `--samples` where it takes one;
-- SLOW names the commands run elsewhere in the suite instead, and why.
+- SLOW names the few commands that take a minute or more: they run only with
+  BRDFX_README_SLOW=1 (the default suite runs the same work elsewhere, named there).
 """
 import contextlib
 import glob
@@ -32,9 +33,13 @@ README = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
 BRDFS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "brdfs", "*.brdf")))
 CORPUS = glob.glob(os.path.join(ROOT, "tests", "glsl_corpus", "*.brdf"))
 
-# commands the suite runs in full elsewhere (a minute or more each)
+# a minute or more each; where the default suite does the same work instead
 SLOW = {
     "brdfx demo": "tests/test_export.py runs `brdfx demo` in full and checks its output",
+    "brdfx bench --target gfx1100 --target sm_90": "the demo's bench step is this quick "
+    "bench (llvmpipe timed, gfx1100 and sm_90 counted)",
+    "brdfx bench --json bench.json && python tools/comparison_table.py bench.json":
+    "a quick bench, as in the demo; tests/test_bench.py covers the bench's JSON",
 }
 _SYNOPSIS = re.compile(r"[\[\]|{}]|\.\.\.|(?<![\w.-])[A-Z][A-Z_0-9]*(?![\w])")
 _EXIT = re.compile(r"\A[^.;`]{0,60}?\(?exits? (?:status )?(\d+)")
@@ -108,8 +113,8 @@ def test_readme_shows_commands():
 
 @pytest.mark.parametrize("command", sorted(RUNS))
 def test_every_readme_command_runs(command, tmp_path, capsys):
-    if command in SLOW:
-        pytest.skip(SLOW[command])
+    if command in SLOW and not os.environ.get("BRDFX_README_SLOW"):
+        pytest.skip(f"slow; BRDFX_README_SLOW=1 runs it ({SLOW[command]})")
     expected = RUNS[command]
     parts = [shlex.split(p) for p in command.split("&&")]
     with _in_copy(tmp_path):
