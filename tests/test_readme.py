@@ -12,7 +12,7 @@ What counts as a command line (README's conventions):
   `exits N`; it runs in a temporary folder holding a copy of brdfs/, in-process through
   brdfexplorer_export.cli.main, with `--quick` added where the command has that flag
   (export: with --auto) and a small `--samples` where it takes one;
-- SLOW names the few commands that take a minute or more: they run only with
+- SLOW names the commands that take minutes on a 2-core box: they run only with
   BRDFX_README_SLOW=1 (the default suite runs the same work elsewhere, named there).
 """
 import contextlib
@@ -40,6 +40,10 @@ SLOW = {
     "bench (llvmpipe timed, gfx1100 and sm_90 counted)",
     "brdfx bench --json bench.json && python tools/comparison_table.py bench.json":
     "a quick bench, as in the demo; tests/test_bench.py covers the bench's JSON",
+    "brdfx fit --target gfx1100 --n-range 16 1000 --quick --regime trans": "every "
+    "candidate's file through RADV; tests/test_fit.py runs fit and these counts",
+    "brdfx fit --target sm_90 --n-range 16 1000 --quick": "every candidate's file "
+    "through NVRTC and ptxas; tests/test_fit.py runs fit (opcount, as README's too)",
 }
 _SYNOPSIS = re.compile(r"[\[\]|{}]|\.\.\.|(?<![\w.-])[A-Z][A-Z_0-9]*(?![\w])")
 _EXIT = re.compile(r"\A[^.;`]{0,60}?\(?exits? (?:status )?(\d+)")
