@@ -1,11 +1,12 @@
-"""The `brdfx` command: subcommands, one-line errors, exit status 0 / 1 / 2 / 130.
+"""The `brdfx` command: subcommands, one-line errors, exit status 0 / 1 / 2 / 130 / 143.
 
 Exit status everywhere: 0 success, 1 a check or a selection failed, 2 a usage or input
-error (one line: `brdfx: error: FILE:LINE:COLUMN: message`), 130 interrupted (one
-line). Each command group is a module of this package with `add_commands(subparsers)`
-(COMMAND_MODULES); `brdfx demo` runs DEMO_STEPS, each `(out_dir, args, plan) -> summary
-lines`, under one outputs.Plan. Only argparse and printing live in cli/; nothing outside
-it imports it. Heavy modules are imported after the interrupt handler is in place.
+error (one line: `brdfx: error: FILE:LINE:COLUMN: message`), 130 interrupted (Ctrl-C),
+143 terminated (SIGTERM), each one line (process.py). Each command group is a module
+of this package with `add_commands(subparsers)` (COMMAND_MODULES); `brdfx demo` runs
+DEMO_STEPS, each `(out_dir, args, plan) -> summary lines` with the list of files it
+writes, `(out_dir) -> paths`, under one outputs.Plan that checks all of them before
+any step runs. Only argparse and printing live in cli/; nothing outside it imports it. Heavy modules are imported after the interrupt handler is in place.
 """
 from __future__ import annotations
 
@@ -20,8 +21,11 @@ from ..errors import BrdfxError
 COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view",
                    "translate")
 
-DEMO_STEPS = (("export", "demo_step"), ("analysis", "demo_figures"),
-              ("analysis", "demo_claims"), ("view", "demo_step"), ("bench", "demo_step"))
+DEMO_STEPS = (("export", "demo_step", "demo_outputs"),
+              ("analysis", "demo_figures", "figure_outputs"),
+              ("analysis", "demo_claims", "claims_outputs"),
+              ("view", "demo_step", "demo_outputs"),
+              ("bench", "demo_step", "demo_outputs"))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -51,12 +55,15 @@ def run_demo(args) -> int:
     import os
     from .. import outputs
     out = args.output
+    steps = [(importlib.import_module(f".{module}", __package__), func, files)
+             for module, func, files in DEMO_STEPS]
     with outputs.Plan(args.force) as plan:
-        plan.folder(out)
+        for path in (p for module, _, files in steps for p in getattr(module, files)(out)):
+            plan.folder(os.path.dirname(path))   # every path checked before any work
+            plan.check(path)
         lines = [f"brdfx demo {__version__}: output in {os.path.abspath(out)}"]
-        for module, func in DEMO_STEPS:
-            step = getattr(importlib.import_module(f".{module}", __package__), func)
-            lines += step(out, args, plan)
+        for module, func, _ in steps:
+            lines += getattr(module, func)(out, args, plan)
     print("\n".join(lines))
     return 0
 
@@ -66,6 +73,13 @@ def _one_line_warning(message, category, filename, lineno, line=None) -> str:
 
 
 def main(argv=None) -> int:
+    from .process import guarded
+    with guarded():    # signal handlers, matplotlib's config folder
+        return _main(argv)
+
+
+def _main(argv) -> int:
+    from .process import Terminated
     try:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
@@ -76,8 +90,13 @@ def main(argv=None) -> int:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
             return int(exc.code or 0)
+        from .. import outputs
         from ..glsl import work
-        with work.limit(getattr(args, "max_work", None)):   # --max-work, where offered
+        # one plan per command: no write of it may replace one of its input files
+        inputs = [getattr(args, k, None) for k in ("file", "brdfs")] + list(
+            getattr(args, "files", None) or ())
+        with work.limit(getattr(args, "max_work", None)), \
+                outputs.Plan(getattr(args, "force", False), inputs=inputs):
             return int(args.func(args) or 0)
     except BrdfxError as exc:
         print(f"brdfx: error: {exc}", file=sys.stderr)
@@ -85,6 +104,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("brdfx: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("brdfx: terminated", file=sys.stderr)
+        return 143
     except MemoryError:
         print("brdfx: error: out of memory (fewer samples, a smaller --size?)",
               file=sys.stderr)

@@ -142,6 +142,15 @@ def _demo_source(out_dir):
     return measure.source(os.path.join(out_dir, "brdfs"), "numpy")
 
 
+def figure_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "figures", f"{name}.png") for name in figures.NAMES]
+
+
+def claims_outputs(out_dir) -> list[str]:
+    return [os.path.join(out_dir, "paper_claims.txt"),
+            os.path.join(out_dir, "paper_claims.json")]
+
+
 def demo_figures(out_dir, args, plan) -> list[str]:
     folder = os.path.join(out_dir, "figures")
     lines = figures.figures(_demo_source(out_dir), folder, "png", plan)
@@ -151,11 +160,10 @@ def demo_figures(out_dir, args, plan) -> list[str]:
 def demo_claims(out_dir, args, plan) -> list[str]:
     """Write paper_claims.txt and paper_claims.json into the demo folder."""
     src = _demo_source(out_dir)
-    txt = os.path.join(out_dir, "paper_claims.txt")
-    js = os.path.join(out_dir, "paper_claims.json")
+    txt, js = claims_outputs(out_dir)
     plan.check(txt, js)
     rows = claims.compute(src)
-    plan.write(txt, f"# {outputs.GENERATOR}\n" + claims.format_table(rows, src) + "\n")
+    plan.write(txt, outputs.table(claims.format_table(rows, src) + "\n", "brdfx paper"))
     plan.write(js, outputs.to_json({"claims": rows}))
     held = sum(r["holds"] for r in rows)
     return [f"paper's claims: {held} of {len(rows)} hold (claims and definitions in {txt}, "
