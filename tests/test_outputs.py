@@ -126,6 +126,8 @@ WRITERS = [
     (["check", BLINN, "--json", "{d}/c.json"], "c.json", True),
     (["view", BLINN, "--html", "{d}/v.html"], "v.html", True),
     (["export", "--method", "schlick", "-o", "{d}"], "schlick.brdf", True),
+    (["translate", BLINN, "--to", "cuda", "--host", "-o", "{d}/b.cpp"], "b.cpp", True),
+    (["translate", BLINN, "--to", "glsles", "-o", "{d}/b.glsl"], "b.glsl", True),
     (["export", "-o", "{d}"], "blinn_phong.brdf", False),
     (["paper", "--json", "{d}/p.json"], "p.json", False),
     (["isa", BLINN, "--target", "gfx1100", "--json", "{d}/i.json"], "i.json", False),

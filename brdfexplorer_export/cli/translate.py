@@ -34,17 +34,15 @@ def add_commands(sub) -> None:
 def run_translate(args) -> int:
     if args.host and args.to != "cuda":
         raise BrdfxError("--host is for --to cuda (plain C++17)")
-    if args.output != outputs.STDOUT and os.path.exists(args.output) \
-            and os.path.samefile(args.output, args.file):
-        raise BrdfxError("is the input file; give another -o", args.output)
     outputs.resolve(args.output, args.force)      # before the work
     text = emit.translate(args.file, args.to, host=args.host)
-    mark = (f"// written by {outputs.GENERATOR}: brdfx translate "
-            f"{os.path.basename(args.file)} --to {args.to}{' --host' if args.host else ''}\n")
+    mark = (f"// {outputs.SEALED} brdfx translate {os.path.basename(args.file)} "
+            f"--to {args.to}{' --host' if args.host else ''}\n")
     if args.to == "glsles":   # `#version` must stay the first line
         first, rest = text.split("\n", 1)
         text = f"{first}\n{mark}{rest}"
     else:
         text = mark + text
+    text = outputs.seal(text)
     outputs.write(args.output, text, args.force)
     return 0
