@@ -17,10 +17,42 @@ import warnings
 from .. import __version__
 from ..errors import BrdfxError
 
-COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view")
+COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view",
+                   "cache")
 
 DEMO_STEPS = (("export", "demo_step"), ("analysis", "demo_figures"),
               ("analysis", "demo_claims"), ("view", "demo_step"), ("bench", "demo_step"))
+
+# Each command's module and one-line help, so that `brdfx --help`, `--version` and any
+# one command import only what they need (tests/test_cli_startup.py checks this table
+# against the modules' own parsers). A module missing here is imported every time.
+COMMANDS = {
+    "export": ("export", "write BRDF Explorer .brdf files"),
+    "coefficients": ("export", "print the paper's coefficients for some n"),
+    "polar": ("views", "BRDF Explorer's polar plot of one or more files"),
+    "cartesian": ("views", "value against theta_V in the plane of incidence"),
+    "sphere": ("views", "BRDF Explorer's lit sphere"),
+    "lobe3d": ("views", "the lobe over the hemisphere as a 3D surface"),
+    "figures": ("analysis", "the paper's Figures 2, 3, 4, 5, 6, 7, 8 regenerated from "
+                "the exported files"),
+    "paper": ("analysis", "the paper's claims table: paper value, measured value (float32 "
+              "file, float64 reference), holds"),
+    "check": ("analysis", "property checks of an analytic .brdf file"),
+    "bench": ("bench", "measure cost (GL compute shaders) and accuracy of every method; "
+              "Pareto chart, stability matrix, JSON"),
+    "select": ("bench", "the cheapest method (by measured cost) within a tolerance over "
+               "an n range"),
+    "isa": ("isa", "instruction counts and modelled cycles on GPUs (real GPU compilers, no "
+            "GPU needed)"),
+    "fit": ("fit", "the cheapest lobe (fitted families included) within a tolerance on a "
+            "target; writes its .brdf"),
+    "eval": ("eval", "evaluate a .brdf file's shader numerically (NumPy GLSL evaluator)"),
+    "view": ("view", "write one HTML page that shows the files in a browser (WebGL2, each "
+             "file's own GLSL)"),
+    "cache": ("cache", "the result cache (compiler counts, errors, fits): info or clear"),
+}
+# the commands that read the result cache or run compilers: --no-cache, --jobs, ...
+CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "figures")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -28,7 +60,17 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_of(argv) -> str | None:
+    """The command named in argv (the top level takes no option with a value)."""
+    for a in argv:
+        if not a.startswith("-"):
+            return a
+    return None
+
+
+def build_parser(argv=None, full: bool = True) -> argparse.ArgumentParser:
+    """The whole parser (full), or one with only argv's command built for real and
+    the others as placeholders with their help line (what main uses)."""
     parser = _Parser(prog="brdfx", description="Fast specular lobes for Disney's BRDF "
                      "Explorer: export, re-execute, validate, benchmark.")
     parser.add_argument("--version", action="version", version=f"brdfx {__version__}")
@@ -41,8 +83,20 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--force", action="store_true",
                       help="overwrite files there that brdfx did not write")
     demo.set_defaults(func=run_demo)
+    want = _command_of(sys.argv[1:] if argv is None else argv)
+    lazy = {m for m, _ in COMMANDS.values()}
     for name in COMMAND_MODULES:
-        importlib.import_module(f".{name}", __package__).add_commands(sub)
+        if full or name not in lazy or want == "demo" or COMMANDS.get(want, ("",))[0] == name:
+            importlib.import_module(f".{name}", __package__).add_commands(sub)
+        else:
+            for c, (m, text) in COMMANDS.items():
+                if m == name:
+                    sub.add_parser(c, help=text, add_help=False)
+    if full or want in CACHED:
+        from .common import add_cache
+        for c in CACHED:
+            if full or c == want:
+                add_cache(sub.choices[c])
     return parser
 
 
@@ -65,11 +119,13 @@ def main(argv=None) -> int:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
         warnings.simplefilter("ignore", RuntimeWarning)
-        parser = build_parser()
+        parser = build_parser(argv, full=False)
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
             return int(exc.code or 0)
+        from .common import apply_cache
+        apply_cache(args)
         return int(args.func(args) or 0)
     except BrdfxError as exc:
         print(f"brdfx: error: {exc}", file=sys.stderr)

@@ -105,3 +105,33 @@ class Progress:
     def done(self):
         if self.tty:
             self._write("", final=False)
+
+
+def positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
+    return n
+
+
+def add_cache(p) -> None:
+    """--no-cache, --reuse-timings and --jobs: the result cache and parallel compilers."""
+    g = p.add_argument_group("cache and parallelism")
+    g.add_argument("--no-cache", action="store_true",
+                   help="neither read nor write the result cache (see `brdfx cache info`)")
+    g.add_argument("--reuse-timings", action="store_true",
+                   help="reuse llvmpipe/GPU timings of earlier runs from the cache "
+                   "(by default only counts, errors and fits are reused)")
+    g.add_argument("--jobs", type=positive_int, default=None, metavar="N",
+                   help="compilers run at once (default: the CPU count)")
+
+
+def apply_cache(args) -> None:
+    """Set up the process's result cache and parallelism from add_cache's options."""
+    from .. import cache, parallel
+    if hasattr(args, "no_cache"):
+        cache.configure(enabled=not args.no_cache, reuse_timings=args.reuse_timings)
+        parallel.set_jobs(args.jobs)

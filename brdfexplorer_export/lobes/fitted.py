@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import cache
 from .literals import glsl_array, glsl_float
 from .minimax import nonlinear_minimax
 
@@ -172,10 +173,18 @@ def _fit_scalar(member: Member, s, n_of_s, target, x0: float, closed: bool):
     return (np.array([x]), min(ea, eb)) if min(ea, eb) <= e0 else (np.array([x0]), e0)
 
 
+def _key(member: Member, *ns) -> tuple:
+    return (member.kind, member.degree, member.k) + tuple(float(n) for n in ns)
+
+
 @functools.lru_cache(maxsize=4096)
 def fit_at(member: Member, n: float) -> tuple[tuple[float, ...], float]:
-    """(coefficients, float64 max abs error over c in [0, 1]) fitted for one n."""
-    n = float(n)
+    """(coefficients, float64 max abs error over c in [0, 1]) fitted for one n (kept
+    in the result cache)."""
+    return cache.get_or_compute("fit", _key(member, n), lambda: _fit_at(member, float(n)))
+
+
+def _fit_at(member: Member, n: float):
     s = fit_grid(n)
     target = (1.0 - s) ** n
     x, err = _fit(member, s, None, target, _starts(member, n), closed=False)
@@ -184,7 +193,13 @@ def fit_at(member: Member, n: float) -> tuple[tuple[float, ...], float]:
 
 @functools.lru_cache(maxsize=256)
 def fit_range(member: Member, lo: float, hi: float) -> tuple[tuple[float, ...], float]:
-    """(constants, float64 max abs error) of the closed form over n in [lo, hi]."""
+    """(constants, float64 max abs error) of the closed form over n in [lo, hi] (kept
+    in the result cache)."""
+    return cache.get_or_compute("fit-range", _key(member, lo, hi),
+                                lambda: _fit_range(member, lo, hi))
+
+
+def _fit_range(member: Member, lo: float, hi: float):
     ns = np.unique(np.geomspace(lo, hi, 24 if hi > lo else 1))
     grids = [fit_grid(n, 300) for n in ns]
     s = np.concatenate(grids)
@@ -257,8 +272,11 @@ def glsl(member: Member, function_name: str, delivery) -> tuple[tuple, str]:
 
 
 def table_values(member: Member, lo: int, hi: int) -> np.ndarray:
-    """Coefficients fitted at every integer n = lo .. hi, shape (hi - lo + 1, degree)."""
-    return np.array([fit_at(member, float(n))[0] for n in range(lo, hi + 1)])
+    """Coefficients fitted at every integer n = lo .. hi, shape (hi - lo + 1, degree)
+    (one result-cache entry for the table)."""
+    return cache.get_or_compute(
+        "fit-table", _key(member, lo, hi),
+        lambda: np.array([fit_at(member, float(n))[0] for n in range(lo, hi + 1)]))
 
 
 def _table_glsl(member: Member, function_name: str, delivery, head: str):

@@ -20,7 +20,7 @@ import os
 import re
 from dataclasses import dataclass, field
 
-from ... import lobes
+from ... import cache, lobes, parallel
 from ...brdf import export
 from ...brdf.file import load_file, loads_file
 from ...errors import BrdfxError
@@ -96,7 +96,9 @@ def isa_cost(source=None, target="gfx1100", *, method=None, lobe=False,
 
 
 def isa_costs(jobs, target: str) -> list[IsaReport]:
-    """Reports for every job on target, in order (compiles cached per process)."""
+    """Reports for every job on target, in order. Compiles run side by side
+    (parallel.jobs()) and are kept in the result cache under the compiled text, the
+    target and the compilers' versions."""
     check_target(target)
     for j in jobs:
         if j.n_mode not in N_MODES:
@@ -109,7 +111,7 @@ def isa_costs(jobs, target: str) -> list[IsaReport]:
             raise BrdfxError("lobe code needs its function name and lobe=True")
     if target in amd.TARGETS:
         return _amd(jobs, target)
-    return [_nvidia(j, target) for j in jobs]
+    return _nvidia_all(jobs, target)
 
 
 # ------------------------------------------------------------------ sources
@@ -141,9 +143,6 @@ def _lobe_code(j: Job) -> tuple[str, str]:
 
 
 # ------------------------------------------------------------------ AMD
-_AMD_CACHE: dict = {}
-
-
 def _amd_glsl(j: Job) -> str:
     if j.lobe:
         code, fn = _lobe_code(j)
@@ -153,27 +152,53 @@ def _amd_glsl(j: Job) -> str:
     return amd.file_glsl(bf.parameters, bf.shader)
 
 
-def _amd(jobs, target) -> list[IsaReport]:
-    texts = [_amd_glsl(j) for j in jobs]
-    todo = {}
-    for t, j in zip(texts, jobs):
-        if (target, t) not in _AMD_CACHE and t not in todo:
-            try:
-                todo[t] = amd.spirv(t)
-            except amd.CompileError as exc:
-                raise BrdfxError(f"glslang refused the shader: {exc}", j.source) from None
+def _compiled(target: str, version: str, texts, compile_all) -> dict:
+    """{text: compiler result} for the distinct texts: from the result cache, the rest
+    by compile_all(texts) -> results (in order), which are then cached."""
+    store = cache.store()
+    got, todo = {}, []
+    for t in dict.fromkeys(texts):
+        hit = store.get("isa", (target, version, t))
+        if hit is None:
+            todo.append(t)
+        else:
+            got[t] = hit
     if todo:
+        for t, r in zip(todo, compile_all(todo)):
+            store.put("isa", (target, version, t), r)
+            got[t] = r
+    return got
+
+
+def _amd_compile_all(texts, jobs, target) -> list:
+    """glslang on every text, then RADV, both side by side (parallel.jobs())."""
+    source = {t: j.source for t, j in zip(texts, jobs)}
+
+    def compile_all(todo):
+        def spirv(t):
+            try:
+                return amd.spirv(t)
+            except amd.CompileError as exc:
+                raise BrdfxError(f"glslang refused the shader: {exc}", source[t]) from None
+        modules = parallel.map_ordered(spirv, todo)
+        # one RADV worker per run of modules (a worker's device set-up is paid once)
+        runs = parallel.chunks(modules, parallel.jobs())
         try:
-            results = amd.compile_many(list(todo.values()), target)
+            return [r for rs in parallel.map_ordered(
+                lambda m: amd.compile_many(m, target), runs) for r in rs]
         except (amd.CompileError, amd.ToolMissing) as exc:
             raise BrdfxError(str(exc)) from None
-        for t, r in zip(todo, results):
-            _AMD_CACHE[(target, t)] = r
+    return compile_all
+
+
+def _amd(jobs, target) -> list[IsaReport]:
+    texts = [_amd_glsl(j) for j in jobs]
     version = amd.compiler_version()
+    compiled = _compiled(target, version, texts, _amd_compile_all(texts, jobs, target))
     model = cost.MODELS[target]
     out = []
     for t, j in zip(texts, jobs):
-        r = _AMD_CACHE[(target, t)]
+        r = compiled[t]
         st = r["stats"]
         # the disassembly goes on past the program into its constant data (tables)
         insns = cost.amd_instructions(r["assembly"])[:st["Instructions"]]
@@ -186,7 +211,6 @@ def _amd(jobs, target) -> list[IsaReport]:
 
 
 # ------------------------------------------------------------------ NVIDIA
-_NV_CACHE: dict = {}
 _KERNEL_FILE = """
 extern "C" __global__ void brdfx_entry(const float *__restrict__ in, float *__restrict__ out)
 {
@@ -232,16 +256,25 @@ def cuda_source(j: Job) -> tuple[str, str]:
     return (cuda.header() + device + _KERNEL_FILE % printer.function_name("BRDF"), ENTRY)
 
 
-def _nvidia(j: Job, target) -> IsaReport:
-    src, fn = cuda_source(j)
-    key = (target, src)
-    if key not in _NV_CACHE:
+def _nvidia_all(jobs, target) -> list[IsaReport]:
+    sources = [cuda_source(j) for j in jobs]
+    version = nvidia.compiler_version()
+    where = {src: j.source for (src, _), j in zip(sources, jobs)}
+
+    def compile_one(src):
         try:
-            _NV_CACHE[key] = nvidia.sass(src, target)
+            return nvidia.sass(src, target)
         except nvidia.CompileError as exc:
             raise BrdfxError(f"the CUDA translation did not compile for {target}: "
-                             f"{str(exc).strip()[:2000]}", j.source) from None
-    functions, regs = _NV_CACHE[key]
+                             f"{str(exc).strip()[:2000]}", where[src]) from None
+    got = _compiled(target, version, [src for src, _ in sources],
+                    lambda todo: parallel.map_ordered(compile_one, todo))
+    return [_nvidia_report(j, target, got[src], fn, version)
+            for (src, fn), j in zip(sources, jobs)]
+
+
+def _nvidia_report(j: Job, target, compiled, fn, version) -> IsaReport:
+    functions, regs = compiled
     sass = functions[fn]
     ops = cost.nvidia_instructions(sass)
     counts = cost.count(ops, cost.nvidia_class)
@@ -251,7 +284,7 @@ def _nvidia(j: Job, target) -> IsaReport:
     # highest register it touches (R0..Rk: k + 1)
     used = regs.get(fn) or 1 + max((int(r) for _, t in sass for r in _REG.findall(t)),
                                    default=-1)
-    return IsaReport(target, nvidia.compiler_version(), j, counts, {"registers": used},
+    return IsaReport(target, version, j, counts, {"registers": used},
                      model.cycles(counts), model.source, text)
 
 

@@ -1,0 +1,287 @@
+"""The result cache: measured results that are pure functions of their inputs, kept
+between runs in one SQLite file.
+
+    value = cache.get_or_compute("isa", (target, text, compiler), compute)
+
+The key is a SHA-256 of the kind, the parts (everything the result depends on: the
+program text as compiled, the target, the compiler's identity and version, the sample
+plan and precision) and the package version, so a new release or compiler misses.
+Values are counts, error figures and fitted coefficients: JSON with tuples and NumPy
+arrays tagged, so a hit returns exactly what the miss computed. Timings (kind
+"timing") are written but read back only with `--reuse-timings`: they belong to a
+machine and a moment.
+
+Where: $BRDFX_CACHE_DIR, else $XDG_CACHE_HOME/brdfexplorer_export, else
+~/.cache/brdfexplorer_export. SQLite in WAL mode with a busy timeout: two brdfx
+processes at once both write, neither loses an entry. A cache that cannot be used
+(corrupt, unreadable, read-only, disk full) is said once on stderr and bypassed; a
+value that does not decode is a miss. Every run also keeps its results in memory, so
+the stages of one run (bench, select, fit in the demo) share them without decoding.
+"""
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+import os
+import sqlite3
+import sys
+import threading
+
+from . import __version__
+
+SCHEMA = 1
+FILE = "results.sqlite"
+TIMING = "timing"
+_TABLE = ("CREATE TABLE IF NOT EXISTS results (key TEXT PRIMARY KEY, kind TEXT NOT NULL, "
+          "value TEXT NOT NULL)")
+
+
+def directory() -> str:
+    d = os.environ.get("BRDFX_CACHE_DIR")
+    if d:
+        return d
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "brdfexplorer_export")
+
+
+# ------------------------------------------------------------------ values
+def encode(value) -> str:
+    return json.dumps(_tag(value), separators=(",", ":"), allow_nan=True)
+
+
+def decode(text: str):
+    return _untag(json.loads(text))
+
+
+def _tag(x):
+    if isinstance(x, tuple):
+        return {"t": [_tag(v) for v in x]}
+    if isinstance(x, list):
+        return [_tag(v) for v in x]
+    if isinstance(x, dict):
+        if not all(isinstance(k, str) for k in x):
+            raise TypeError("cache values' dict keys are strings")
+        return {"d": {k: _tag(v) for k, v in x.items()}}
+    if isinstance(x, (bool, int, float, str)) or x is None:
+        return x
+    import numpy as np
+    if isinstance(x, np.ndarray):
+        a = np.ascontiguousarray(x)
+        return {"a": [a.dtype.str, list(a.shape), base64.b64encode(a.tobytes()).decode()]}
+    if isinstance(x, np.generic):
+        return _tag(x.item())
+    raise TypeError(f"cannot cache a {type(x).__name__}")
+
+
+def _untag(x):
+    if isinstance(x, list):
+        return [_untag(v) for v in x]
+    if isinstance(x, dict):
+        (tag, v), = x.items()
+        if tag == "t":
+            return tuple(_untag(e) for e in v)
+        if tag == "d":
+            return {k: _untag(e) for k, e in v.items()}
+        if tag == "a":
+            import numpy as np
+            dtype, shape, data = v
+            return np.frombuffer(base64.b64decode(data), dtype=dtype).reshape(shape).copy()
+        raise ValueError(f"unknown tag {tag!r}")
+    return x
+
+
+_CODE: list[str] = []
+
+
+def code_identity() -> str:
+    """The package version and a digest of its source: a changed working copy (an
+    editable install between releases) computes afresh, never reads an old result."""
+    if not _CODE:
+        h = hashlib.sha256()
+        root = os.path.dirname(os.path.abspath(__file__))
+        for folder, _, files in sorted(os.walk(root)):
+            for name in sorted(files):
+                if name.endswith((".py", ".js", ".html", ".frag")):
+                    path = os.path.join(folder, name)
+                    h.update(os.path.relpath(path, root).encode() + b"\0")
+                    with open(path, "rb") as f:
+                        h.update(f.read())
+        _CODE.append(f"{__version__}+{h.hexdigest()[:16]}")
+    return _CODE[0]
+
+
+def key(kind: str, parts) -> str:
+    text = json.dumps([SCHEMA, code_identity(), kind, _tag(parts)], separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+# ------------------------------------------------------------------ the store
+class Store:
+    """One cache folder. Every failure of the file turns the store off (said once)."""
+
+    def __init__(self, folder: str | None = None, *, enabled: bool = True,
+                 reuse_timings: bool = False, stream=None):
+        self.folder = folder or directory()
+        self.path = os.path.join(self.folder, FILE)
+        self.enabled = enabled
+        self.reuse_timings = reuse_timings
+        self.stream = stream
+        self.hits = self.misses = 0
+        self.broken: str | None = None
+        self._db = None
+        self._memory: dict[str, str] = {}     # key -> encoded value, this run's
+        self._lock = threading.Lock()
+
+    # --- failures
+    def _off(self, exc) -> None:
+        if self.broken is None:
+            self.broken = f"{type(exc).__name__}: {exc}"
+            print(f"brdfx: warning: result cache {self.path} not used ({exc}); "
+                  "running without it", file=self.stream or sys.stderr)
+        self._close()
+
+    def _close(self) -> None:
+        if self._db is not None:
+            try:
+                self._db.close()
+            except sqlite3.Error:   # closing a broken file: nothing left to save
+                pass
+            self._db = None
+
+    def _connect(self):
+        if self._db is None:
+            os.makedirs(self.folder, exist_ok=True)
+            db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None,
+                                 check_same_thread=False)
+            try:
+                db.execute("PRAGMA journal_mode=WAL")
+                db.execute("PRAGMA synchronous=NORMAL")
+                version = db.execute("PRAGMA user_version").fetchone()[0]
+                if version != SCHEMA:
+                    # another schema (an older brdfx, or a new file): its entries mean
+                    # other things; start this schema's table afresh
+                    db.execute("BEGIN IMMEDIATE")
+                    db.execute("DROP TABLE IF EXISTS results")
+                    db.execute(_TABLE)
+                    db.execute(f"PRAGMA user_version={SCHEMA}")
+                    db.execute("COMMIT")
+                db.execute("SELECT count(*) FROM results").fetchone()
+            except BaseException:
+                db.close()
+                raise
+            self._db = db
+        return self._db
+
+    def _usable(self) -> bool:
+        return self.enabled and self.broken is None
+
+    # --- entries
+    def get(self, kind: str, parts, default=None):
+        """The cached value, or default on a miss (timings: only with reuse_timings)."""
+        k = key(kind, parts)
+        with self._lock:
+            text = self._memory.get(k)
+            # a timing of an earlier run is read only when asked; this run's always
+            if text is None and self._usable() and (kind != TIMING or self.reuse_timings):
+                try:
+                    row = self._connect().execute(
+                        "SELECT value FROM results WHERE key = ?", (k,)).fetchone()
+                except (sqlite3.Error, OSError) as exc:
+                    self._off(exc)
+                    row = None
+                text = row[0] if row is not None and isinstance(row[0], str) else None
+            if text is not None:
+                try:
+                    value = decode(text)     # a fresh copy: callers may change it
+                except (ValueError, TypeError, KeyError):
+                    pass                     # an entry that does not decode: a miss
+                else:
+                    self._memory[k] = text
+                    self.hits += 1
+                    return value
+            self.misses += 1
+            return default
+
+    def put(self, kind: str, parts, value) -> None:
+        k = key(kind, parts)
+        text = encode(value)          # a value that cannot be encoded is a bug: raise
+        with self._lock:
+            self._memory[k] = text
+            if not self._usable():
+                return
+            try:
+                self._connect().execute(
+                    "INSERT OR REPLACE INTO results (key, kind, value) VALUES (?, ?, ?)",
+                    (k, kind, text))
+            except (sqlite3.Error, OSError) as exc:
+                self._off(exc)
+
+    # --- brdfx cache info / clear
+    def info(self) -> dict:
+        out = {"path": self.path, "exists": os.path.exists(self.path), "entries": 0,
+               "bytes": 0, "kinds": {}}
+        for suffix in ("", "-wal", "-shm"):
+            try:
+                out["bytes"] += os.path.getsize(self.path + suffix)
+            except OSError:     # no WAL or shared-memory file: nothing to add
+                pass
+        if out["exists"]:
+            db = self._connect()
+            out["kinds"] = dict(db.execute(
+                "SELECT kind, count(*) FROM results GROUP BY kind ORDER BY kind"))
+            out["entries"] = sum(out["kinds"].values())
+        return out
+
+    def clear(self) -> int | None:
+        """Remove every entry; returns how many there were (None: the file was not a
+        readable cache, and is removed)."""
+        self._memory.clear()
+        if not os.path.exists(self.path):
+            return 0
+        try:
+            db = self._connect()
+            n = db.execute("SELECT count(*) FROM results").fetchone()[0]
+            db.execute("DELETE FROM results")
+            db.execute("VACUUM")
+            return n
+        except sqlite3.DatabaseError:
+            self._close()       # corrupt: the file itself goes
+            for suffix in ("", "-wal", "-shm"):
+                if os.path.exists(self.path + suffix):
+                    os.remove(self.path + suffix)
+            return None
+
+
+_STORE: Store | None = None
+
+
+def store() -> Store:
+    global _STORE
+    if _STORE is None:
+        _STORE = Store()
+    return _STORE
+
+
+def configure(*, enabled: bool = True, reuse_timings: bool = False) -> Store:
+    """The process's store from the command's options (--no-cache, --reuse-timings)."""
+    global _STORE
+    _STORE = Store(enabled=enabled, reuse_timings=reuse_timings)
+    return _STORE
+
+
+def get_or_compute(kind: str, parts, compute):
+    """The cached value of (kind, parts), or compute() stored under it."""
+    s = store()
+    missing = object()
+    value = s.get(kind, parts, missing)
+    if value is missing:
+        value = compute()
+        s.put(kind, parts, value)
+    return value
+
+
+def stats() -> dict:
+    s = store()
+    return {"hits": s.hits, "misses": s.misses, "path": s.path,
+            "enabled": s._usable()}
