@@ -46,49 +46,48 @@ def directory() -> str:
 
 
 # ------------------------------------------------------------------ values
+# JSON, with tuples and NumPy arrays as one-key objects under a tag that no result's
+# own dict key starts with ("\u0000")
+_TUPLE, _ARRAY = "\u0000t", "\u0000a"
+
+
 def encode(value) -> str:
     return json.dumps(_tag(value), separators=(",", ":"), allow_nan=True)
 
 
 def decode(text: str):
-    return _untag(json.loads(text))
+    return json.loads(text, object_hook=_untag)
 
 
 def _tag(x):
     if isinstance(x, tuple):
-        return {"t": [_tag(v) for v in x]}
+        return {_TUPLE: [_tag(v) for v in x]}
     if isinstance(x, list):
         return [_tag(v) for v in x]
     if isinstance(x, dict):
-        if not all(isinstance(k, str) for k in x):
+        if not all(isinstance(k, str) and not k.startswith("\u0000") for k in x):
             raise TypeError("cache values' dict keys are strings")
-        return {"d": {k: _tag(v) for k, v in x.items()}}
+        return {k: _tag(v) for k, v in x.items()}
     if isinstance(x, (bool, int, float, str)) or x is None:
         return x
     import numpy as np
     if isinstance(x, np.ndarray):
         a = np.ascontiguousarray(x)
-        return {"a": [a.dtype.str, list(a.shape), base64.b64encode(a.tobytes()).decode()]}
+        return {_ARRAY: [a.dtype.str, list(a.shape), base64.b64encode(a.tobytes()).decode()]}
     if isinstance(x, np.generic):
         return _tag(x.item())
     raise TypeError(f"cannot cache a {type(x).__name__}")
 
 
-def _untag(x):
-    if isinstance(x, list):
-        return [_untag(v) for v in x]
-    if isinstance(x, dict):
-        (tag, v), = x.items()
-        if tag == "t":
-            return tuple(_untag(e) for e in v)
-        if tag == "d":
-            return {k: _untag(e) for k, e in v.items()}
-        if tag == "a":
+def _untag(d: dict):
+    if len(d) == 1:
+        if _TUPLE in d:
+            return tuple(d[_TUPLE])
+        if _ARRAY in d:
             import numpy as np
-            dtype, shape, data = v
+            dtype, shape, data = d[_ARRAY]
             return np.frombuffer(base64.b64decode(data), dtype=dtype).reshape(shape).copy()
-        raise ValueError(f"unknown tag {tag!r}")
-    return x
+    return d
 
 
 _CODE: list[str] = []

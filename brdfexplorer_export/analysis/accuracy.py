@@ -29,10 +29,11 @@ the shoulder, plus a uniform grid over [0, 1], plus c = 0, q and 1.
 from __future__ import annotations
 
 import functools
+import weakref
 
 import numpy as np
 
-from .. import lobes
+from .. import cache, lobes
 from ..brdf.file import BrdfFile
 from ..errors import BrdfxError
 from ..bench.variants import Variant
@@ -71,7 +72,13 @@ def n_grid(lo: float = 1.0, hi: float = 10000.0, *, quick: bool = False,
 
 
 def c_grid(n: float, *, quick: bool = False) -> np.ndarray:
-    """float32-representable c in [0, 1] adapted to the lobe width at exponent n."""
+    """float32-representable c in [0, 1] adapted to the lobe width at exponent n
+    (built once per (n, quick) in a run, and read-only: callers share it)."""
+    return _c_grid(float(n), bool(quick))
+
+
+@functools.lru_cache(maxsize=65536)
+def _c_grid(n: float, quick: bool) -> np.ndarray:
     k = 128 if quick else 512
     s = -np.expm1(-np.log(2.0) / n)
     t_epi = np.linspace(0.0, 1.0, k)
@@ -81,7 +88,9 @@ def c_grid(n: float, *, quick: bool = False) -> np.ndarray:
     c = f32(np.clip(c, 0.0, 1.0))
     q32 = np.float32(1.0 - s)
     extra = [np.nextafter(q32, np.float32(0)), q32, np.nextafter(q32, np.float32(1))]
-    return np.unique(np.concatenate([c, f32(extra)]))
+    out = np.unique(np.concatenate([c, f32(extra)]))
+    out.flags.writeable = False
+    return out
 
 
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")
@@ -128,13 +137,32 @@ void main()
 """
 
 
+# compiled lobe programs per GL context: every GLLobe of a run (bench, select, fit in
+# the demo) compiles a lobe once
+_PROGRAMS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 class GLLobe:
     """Variants' lobe functions compiled as GLSL 4.30 compute shaders (float32)."""
     name = "gl"
 
     def __init__(self, ctx):
         self.ctx = ctx
-        self._progs: dict[str, object] = {}
+        try:
+            self._progs = _PROGRAMS.setdefault(ctx, {})
+        except TypeError:      # a context that takes no weak reference: this one's own
+            self._progs = {}
+
+    @functools.cached_property
+    def identity(self) -> tuple:
+        """What its results depend on besides the GLSL: Mesa's renderer and version."""
+        info = self.ctx.info
+        return ("gl", info.get("GL_RENDERER"), info.get("GL_VERSION"))
+
+    @staticmethod
+    def runs(variant: Variant) -> tuple:
+        """What of the variant it runs: the GLSL text and the function called."""
+        return variant.glsl(), variant.function_name
 
     def program(self, glsl: str, function_name: str):
         key = glsl + "\0" + function_name
@@ -181,6 +209,8 @@ class NumpyLobe:
     The lobe is wrapped in a probe .brdf whose BRDF returns vec3(lobe(L.x, L.y)): c
     and n travel in L, so the evaluator runs exactly the exported GLSL text."""
     name = "numpy"
+    identity = ("numpy",)      # the package's own evaluator: the cache key has its code
+    runs = GLLobe.runs
 
     @staticmethod
     @functools.lru_cache(maxsize=256)
@@ -210,6 +240,11 @@ class NumpyLobe:
 class ReferenceLobe:
     """The registry's float64 reference of the method (ValueError outside its domain)."""
     name = "reference"
+    identity = ("reference",)
+
+    @staticmethod
+    def runs(variant: Variant) -> tuple:
+        return (variant.method,)
 
     def __call__(self, variant: Variant, c, n, precision: str = "float64") -> np.ndarray:
         return np.asarray(variant.m.reference(np.asarray(c, dtype=np.float64),
@@ -226,8 +261,28 @@ def float64_evaluator():
 
 def sweep(evaluate, variant: Variant, ns, precision: str, *, quick: bool = False,
           chunk: int = 400_000) -> list[dict]:
-    """Error measures of the variant at each n (one evaluator call per chunk of n)."""
+    """Error measures of the variant at each n (one evaluator call per chunk of n).
+    An evaluator with an `identity` (GLLobe, NumpyLobe, ReferenceLobe) has its rows
+    kept in the result cache under the GLSL text, the n, the precision and the grid;
+    a ValueError (outside a reference's domain) is not kept."""
     ns = [float(x) for x in ns]
+    ident = getattr(evaluate, "identity", None)
+    if ident is None:
+        return _sweep(evaluate, variant, ns, precision, quick, chunk)
+    parts = (ident, evaluate.runs(variant), ns, precision, bool(quick))
+    # kept as columns (one list per measure): a tenth of the decoding of rows
+    cols = cache.get_or_compute("errors", parts, lambda: _columns(
+        _sweep(evaluate, variant, ns, precision, quick, chunk)))
+    names = list(cols)
+    return [dict(zip(names, values)) for values in zip(*cols.values())]
+
+
+def _columns(rows: list[dict]) -> dict:
+    return {k: [r[k] for r in rows] for k in rows[0]} if rows else {}
+
+
+def _sweep(evaluate, variant: Variant, ns, precision: str, quick: bool,
+           chunk: int) -> list[dict]:
     grids = [c_grid(n, quick=quick) for n in ns]
     out: list[dict] = []
     i = 0

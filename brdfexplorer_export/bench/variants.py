@@ -8,6 +8,7 @@ everywhere without a change in this file.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -23,6 +24,14 @@ LITERAL_N = 100.0                    # BRDF Explorer's default n, for literal-mo
 # accuracy.n_grid, quick and full, so computed deliveries have them too.
 SCORE_N = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 16.0, 25.0, 64.0, 100.0, 256.0, 1000.0,
            10000.0)
+
+
+@functools.lru_cache(maxsize=1024)
+def _glsl(method: str, delivery) -> str:
+    """Built once per run: every stage asks for the same variants' text."""
+    m = lobes.get(method)
+    g = m.glsl(m, delivery or lobes.Delivery())
+    return "".join(text for _, text in g.blocks) + g.function
 
 
 @dataclass(frozen=True)
@@ -68,8 +77,7 @@ class Variant:
 
     def glsl(self) -> str:
         """The variant's GLSL: helper blocks, then `float lobe_<name>(float c, float n)`."""
-        g = self.m.glsl(self.m, self.delivery or lobes.Delivery())
-        return "".join(text for _, text in g.blocks) + g.function
+        return _glsl(self.method, self.delivery)
 
     @property
     def function_name(self) -> str:
