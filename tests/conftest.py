@@ -28,3 +28,20 @@ def backend(request):
     if request.param == "gl":
         request.getfixturevalue("gl_context")
     return request.param
+
+
+@pytest.fixture(scope="session", autouse=True)
+def result_cache(tmp_path_factory):
+    """Every test run has its own result cache (the commands' subprocesses too), so no
+    test reads or fills the user's."""
+    from brdfexplorer_export import cache
+    folder = str(tmp_path_factory.mktemp("brdfx-cache"))
+    old = os.environ.get("BRDFX_CACHE_DIR")
+    os.environ["BRDFX_CACHE_DIR"] = folder
+    cache.configure()
+    yield folder
+    if old is None:
+        del os.environ["BRDFX_CACHE_DIR"]
+    else:
+        os.environ["BRDFX_CACHE_DIR"] = old
+    cache.configure()

@@ -232,3 +232,46 @@ def test_amd_disassembly_runs_of_repeated_instructions_count_in_full():
            "\ts_endpgm                     ; bfb00000\n")
     ins = cost.amd_instructions(asm)
     assert ins.count("v_mul_f32_e32 v2, v2, v2") == 10 and len(ins) == 11
+
+
+# ------------------------------------------------------------------ result cache
+@pytest.mark.parametrize("target", ["gfx1100", "sm_90"])
+def test_counts_come_from_the_cache_until_the_compiler_changes(target, tmp_path,
+                                                                monkeypatch):
+    """A second run reads the counts back (no compiler call) and they are the same;
+    another compiler version compiles afresh."""
+    need(target)
+    from brdfexplorer_export import cache
+    backend = amd if target in amd.TARGETS else nvidia
+    name = "compile_many" if backend is amd else "sass"
+    calls = []
+    real = getattr(backend, name)
+    monkeypatch.setattr(backend, name, lambda *a: calls.append(1) or real(*a))
+    job = isa.Job(method="schlick", lobe=True)
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+    first = isa.isa_costs([job], target)[0]
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))    # a new run
+    again = isa.isa_costs([job], target)[0]
+    assert len(calls) == 1
+    assert (again.counts, again.registers, again.cycles, again.assembly) == \
+        (first.counts, first.registers, first.cycles, first.assembly)
+    version = backend.compiler_version()
+    monkeypatch.setattr(backend, "compiler_version", lambda: version + " (another)")
+    assert isa.isa_costs([job], target)[0].counts == first.counts and len(calls) == 2
+
+
+def test_compiles_run_side_by_side_in_input_order(monkeypatch):
+    """--jobs 2: results in the jobs' order, the same as one at a time."""
+    need("gfx1100")
+    from brdfexplorer_export import cache, parallel
+    jobs = [isa.Job(method=m, lobe=True) for m in NAMED]
+    monkeypatch.setattr(cache, "_STORE", cache.Store(enabled=False))
+    parallel.set_jobs(2)
+    try:
+        two = isa.isa_costs(jobs, "gfx1100")
+        parallel.set_jobs(1)
+        one = isa.isa_costs(jobs, "gfx1100")
+    finally:
+        parallel.set_jobs(None)
+    assert [r.job.method for r in two] == list(NAMED)
+    assert [r.counts for r in two] == [r.counts for r in one]
