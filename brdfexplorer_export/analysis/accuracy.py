@@ -296,15 +296,48 @@ def _sweep(evaluate, variant: Variant, ns, precision: str, quick: bool,
         if precision == "float32":
             c, nn = f32(c), f32(nn)
         f = np.asarray(evaluate(variant, c, nn, precision), dtype=np.float64)
-        pos = 0
-        for g, n in zip(grids[i:j], ns[i:j]):
-            cc, ff = c[pos:pos + g.size], f[pos:pos + g.size]
-            n_eff = float(nn[pos])
-            row = metrics(cc, ff, lobes.reference_exact(cc, n_eff))
-            out.append({"n": n, "precision": precision, **row})
-            pos += g.size
+        rows = segment_metrics(c, f, lobes.reference_exact(c, nn), [g.size for g in grids[i:j]])
+        out += [{"n": n, "precision": precision, **row} for n, row in zip(ns[i:j], rows)]
         i = j
     return out
+
+
+def segment_metrics(c, f, exact, sizes) -> list[dict]:
+    """metrics() of each run of `sizes` consecutive samples, all runs at once (the
+    RMS's trapezoid sums in another order: equal to a few ulps)."""
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
+    f = np.asarray(f, dtype=np.float64)
+    finite = np.isfinite(f)
+    err = np.where(finite, np.abs(f - exact), np.inf)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        rel = err / exact
+        sq = np.where(finite, (f - exact) ** 2, np.inf)
+        terms = np.diff(c) * (sq[1:] + sq[:-1]) / 2.0
+    last = np.zeros(c.size, dtype=bool)
+    last[starts[1:] - 1] = True
+    last[-1] = True
+    terms = np.where(last[:-1], 0.0, terms)
+    terms = np.append(terms, 0.0)
+
+    def seg_max(x, mask):
+        found = np.logical_or.reduceat(mask, starts)
+        return np.where(found, np.maximum.reduceat(np.where(mask, x, -np.inf), starts), 0.0)
+    epi, vis = exact >= 0.5, exact >= VISIBLE
+    bad = np.add.reduceat((~finite).astype(np.int64), starts)
+    with np.errstate(invalid="ignore"):
+        rms = np.where(bad == 0, np.sqrt(np.add.reduceat(terms, starts)), np.inf)
+    cols = {"epicenter_max_rel": seg_max(rel, epi), "epicenter_max_abs": seg_max(err, epi),
+            "lobe_max_abs": np.maximum.reduceat(err, starts),
+            "lobe_max_rel": seg_max(rel, vis), "rms": rms,
+            "negative": np.minimum.reduceat(np.where(finite & (f < 0.0), f, 0.0), starts)}
+    out = [{k: float(v[k_]) for k, v in cols.items()} for k_ in range(len(starts))]
+    for row, n_bad in zip(out, bad):
+        row["nonfinite"] = int(n_bad)
+    return [{k: row[k] for k in _ORDER} for row in out]
+
+
+_ORDER = ("epicenter_max_rel", "epicenter_max_abs", "lobe_max_abs", "lobe_max_rel", "rms",
+          "nonfinite", "negative")
 
 
 def variant_ns(variant: Variant, ns) -> list[float]:
