@@ -263,10 +263,25 @@ def store() -> Store:
 
 
 def configure(*, enabled: bool = True, reuse_timings: bool = False) -> Store:
-    """The process's store from the command's options (--no-cache, --reuse-timings)."""
+    """The process's store from the command's options (--no-cache, --reuse-timings).
+    With $BRDFX_CACHE_STATS set, the hit counts are said on stderr at exit (for
+    tools/bench_cli.py)."""
     global _STORE
     _STORE = Store(enabled=enabled, reuse_timings=reuse_timings)
+    if os.environ.get("BRDFX_CACHE_STATS") and not _SAID:
+        import atexit
+        atexit.register(_say_stats)
+        _SAID.append(True)
     return _STORE
+
+
+_SAID: list = []
+
+
+def _say_stats() -> None:
+    s = store()
+    print(f"brdfx: cache: {s.hits} hits, {s.misses} misses"
+          f"{'' if s._usable() else ' (cache off)'}", file=sys.stderr)
 
 
 def get_or_compute(kind: str, parts, compute):

@@ -102,7 +102,9 @@ def build_parser(argv=None, full: bool = True) -> argparse.ArgumentParser:
 
 def run_demo(args) -> int:
     import os
+    import time
     from .. import outputs
+    t0 = time.perf_counter()
     out = args.output
     with outputs.Plan(args.force) as plan:
         plan.folder(out)
@@ -110,6 +112,7 @@ def run_demo(args) -> int:
         for module, func in DEMO_STEPS:
             step = getattr(importlib.import_module(f".{module}", __package__), func)
             lines += step(out, args, plan)
+    lines.append(f"brdfx demo: done in {time.perf_counter() - t0:.0f} s")
     print("\n".join(lines))
     return 0
 
