@@ -181,7 +181,9 @@ def test_radv_family_per_target():
 def test_cost_model_rules():
     c = {"alu": 40, "trans": 10, "scalar": 0, "memory": 0, "branch": 0, "other": 0,
          "total": 50}
-    assert cost.MODELS["gfx1100"].cycles(c) == {"issue": 50, "trans": 40, "bound": 50}
+    # RDNA3 in wave64: a VALU instruction is half a clock per 32 lanes (128 FMA/CU/clk)
+    assert cost.MODELS["gfx1100"].cycles(c) == {"issue": 25, "trans": 40, "bound": 40}
+    assert {t: m.wave for t, m in cost.MODELS.items()} == cost.FRAGMENT_WAVE
     assert cost.MODELS["gfx1030"].cycles(c) == {"issue": 80, "trans": 40, "bound": 80}
     assert cost.MODELS["sm_90"].cycles(c) == {"issue": 50, "trans": 80, "bound": 80}
     assert cost.MODELS["sm_75"].cycles(c)["issue"] == 80     # FP32 at half rate

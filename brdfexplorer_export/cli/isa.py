@@ -57,6 +57,7 @@ def run_isa(args) -> int:
     if args.json:
         out = {"target": args.target, "compiler": reports[0].compiler,
                "model": reports[0].model, "cycles_unit": isa.CYCLES_UNIT,
+               "wave_size": reports[0].wave_size,
                "files": [r.to_json() for r in reports]}
         if args.asm:
             for entry, r in zip(out["files"], reports):
@@ -91,7 +92,7 @@ def format_table(reports) -> str:
                      regs, *(f"{y[k]:g}" for k in ("issue", "trans", "bound"))))
     widths = [max(len(x[i]) for x in rows + [head]) for i in range(len(head))]
     lines = [f"target {r0.target}: {r0.compiler}; instructions counted, not timed",
-             f"cycles: {isa.CYCLES_UNIT}; model: {r0.model}",
+             f"cycles: {isa.CYCLES_UNIT}; wave{r0.wave_size}; model: {r0.model}",
              "  ".join(h.ljust(w) for h, w in zip(head, widths))]
     lines += ["  ".join(x.ljust(w) for x, w in zip(row, widths)) for row in rows]
     return "\n".join(lines)

@@ -12,7 +12,10 @@ program that reads L, V, N, X, Y per lane, calls BRDF and stores the result (so 
 loads and stores are in its counts); a lobe alone (`lobe=True`) is the registry's
 `lobe_<name>(c, n)` with n uniform (as from a slider) or per lane: on NVIDIA it is
 kept in a `__noinline__` function and only that function is counted, on AMD (no
-calls) the compute program around it is counted too.
+calls) the compute program less the same harness around `return c` (its index
+math, loads and store), so both scopes are the lobe's own instructions. AMD code is
+wave64 (RADV compiles compute at 64 lanes on every family here, as AMD's compilers
+build pixel shaders); each report states its wave size (cost.FRAGMENT_WAVE).
 """
 from __future__ import annotations
 
@@ -67,8 +70,13 @@ class IsaReport:
     def to_json(self) -> dict:
         j = self.job
         return {"file": j.source, "method": j.method, "lobe": j.lobe,
-                "n_mode": j.n_mode if j.lobe else None, "counts": self.counts,
-                "registers": self.registers, "cycles": self.cycles}
+                "n_mode": j.n_mode if j.lobe else None, "wave_size": self.wave_size,
+                "counts": self.counts, "registers": self.registers, "cycles": self.cycles}
+
+    @property
+    def wave_size(self) -> int:
+        """The lanes of a wave as compiled (and as a fragment shader runs there)."""
+        return cost.MODELS[self.target].wave
 
 
 def available_targets() -> dict:
@@ -172,14 +180,15 @@ def _compiled(target: str, version: str, texts, compile_all) -> dict:
 
 def _amd_compile_all(texts, jobs, target) -> list:
     """glslang on every text, then RADV, both side by side (parallel.jobs())."""
-    source = {t: j.source for t, j in zip(texts, jobs)}
+    source = {t: j.source for t, j in zip(texts, jobs)}   # the harness: None
 
     def compile_all(todo):
         def spirv(t):
             try:
                 return amd.spirv(t)
             except amd.CompileError as exc:
-                raise BrdfxError(f"glslang refused the shader: {exc}", source[t]) from None
+                raise BrdfxError(f"glslang refused the shader: {exc}",
+                                 source.get(t)) from None
         modules = parallel.map_ordered(spirv, todo)
         # one RADV worker per run of modules (a worker's device set-up is paid once)
         runs = parallel.chunks(modules, parallel.jobs())
@@ -191,18 +200,36 @@ def _amd_compile_all(texts, jobs, target) -> list:
     return compile_all
 
 
+# A lobe alone on AMD (no calls to count apart) is its program less the same harness
+# around `return c`: the index math, the loads of c and the store are not the lobe's,
+# as on NVIDIA, where the __noinline__ function alone is counted.
+_IDENTITY = ("float brdfx_identity(float c, float n)\n{\n    return c;\n}\n",
+             "brdfx_identity")
+
+
+def _amd_counts(r: dict) -> dict:
+    # the disassembly goes on past the program into its constant data (tables)
+    insns = cost.amd_instructions(r["assembly"])[:r["stats"]["Instructions"]]
+    return cost.count(insns, cost.amd_class)
+
+
 def _amd(jobs, target) -> list[IsaReport]:
     texts = [_amd_glsl(j) for j in jobs]
+    harness = {m: amd.lobe_glsl(*_IDENTITY, m) for m in sorted({j.n_mode for j in jobs
+                                                                 if j.lobe})}
     version = amd.compiler_version()
-    compiled = _compiled(target, version, texts, _amd_compile_all(texts, jobs, target))
+    compiled = _compiled(target, version, texts + list(harness.values()),
+                         _amd_compile_all(texts, jobs, target))
     model = cost.MODELS[target]
     out = []
     for t, j in zip(texts, jobs):
         r = compiled[t]
         st = r["stats"]
-        # the disassembly goes on past the program into its constant data (tables)
-        insns = cost.amd_instructions(r["assembly"])[:st["Instructions"]]
-        counts = cost.count(insns, cost.amd_class)
+        counts = _amd_counts(r)
+        if j.lobe:
+            base = _amd_counts(compiled[harness[j.n_mode]])
+            counts = {k: max(0, counts[k] - base[k]) for k in cost.CLASSES}
+            counts["total"] = sum(counts.values())
         regs = {"vgpr": st.get("VGPRs"), "sgpr": st.get("SGPRs"),
                 "spilled_vgpr": st.get("Spilled VGPRs"), "spilled_sgpr": st.get("Spilled SGPRs")}
         out.append(IsaReport(target, version, j, counts, regs, model.cycles(counts),

@@ -110,12 +110,15 @@ def count(items, classify) -> dict:
 class Model:
     """Clocks per 32 lanes: a vector ALU instruction on its pipe, a transcendental on
     its unit, a transcendental on the vector pipe (its issue slot, or all of it where
-    there is no separate unit), and any instruction on the scheduler (0: not limiting)."""
+    there is no separate unit), and any instruction on the scheduler (0: not limiting),
+    for programs compiled at `wave` lanes (what the counts here are: RADV compiles
+    compute in wave64 on every AMD family, NVIDIA's warp is 32)."""
     alu: float
     trans: float
     trans_on_vector: float
     issue: float
     source: str
+    wave: int = 32
 
     def cycles(self, c: dict) -> dict:
         vector = c["alu"] * self.alu + c["trans"] * self.trans_on_vector
@@ -135,20 +138,34 @@ MODELS = {
     "sm_86": Model(1.0, 8.0, 0.0, 1.0, _CUDA_GUIDE + ": FP32 128, SFU 16 (8.6)"),
     "sm_89": Model(1.0, 8.0, 0.0, 1.0, _CUDA_GUIDE + ": FP32 128, SFU 16 (8.9)"),
     "sm_90": Model(1.0, 8.0, 0.0, 1.0, _CUDA_GUIDE + ": FP32 128, SFU 16 (9.0)"),
-    # RDNA3: a SIMD32 runs a vector instruction on 32 lanes per clock; transcendentals
-    # at a quarter rate on their own unit beside the VALU, issued through the VALU's slot
-    # (AMD RDNA3 ISA guide; LLVM AMDGPU scheduling model). Scalar and memory
-    # instructions go to other units (one per wave per clock, not limiting here).
-    "gfx1100": Model(1.0, 4.0, 1.0, 0.0,
-                     "AMD RDNA3: VALU 32 lanes/clk per SIMD, transcendental unit 1/4 rate"),
-    # RDNA2 / RDNA1: quarter-rate transcendentals taken on the VALU (LLVM's AMDGPU
+    # RDNA3 in wave64 (what RADV compiles here): ROCm Compute Profiler, RDNA "Workgroup
+    # processor" page: "Navi3 / RDNA3-class CUs sustain up to 128 V_FMA_F32 ops per
+    # cycle per CU in wave64 mode". A CU has two SIMD32s, so a wave64 VALU instruction
+    # issues in one clock per SIMD: 0.5 clk per 32 lanes (in wave32 without VOPD
+    # pairing it would be 1). Transcendentals at a quarter rate on their own unit
+    # beside the VALU (AMD RDNA3 ISA guide), through the VALU's issue slot.
+    "gfx1100": Model(0.5, 4.0, 0.5, 0.0,
+                     "AMD RDNA3, wave64: VALU 64 lanes/clk per SIMD (ROCm: 128 FP32 FMA "
+                     "per CU per clock in wave64), transcendental unit 1/4 rate", 64),
+    # RDNA2 / RDNA1: a wave64 VALU instruction takes two passes of the SIMD32 (1 clk
+    # per 32 lanes); quarter-rate transcendentals taken on the VALU (LLVM's AMDGPU
     # scheduling model gives them 4 passes; RDNA3 is the first with a separate unit).
     "gfx1030": Model(1.0, 4.0, 4.0, 0.0,
-                     "AMD RDNA2: VALU 32 lanes/clk per SIMD, transcendentals 1/4 rate on it"),
+                     "AMD RDNA2, wave64: VALU 32 lanes/clk per SIMD, transcendentals 1/4 "
+                     "rate on it", 64),
     "gfx1010": Model(1.0, 4.0, 4.0, 0.0,
-                     "AMD RDNA1: VALU 32 lanes/clk per SIMD, transcendentals 1/4 rate on it"),
+                     "AMD RDNA1, wave64: VALU 32 lanes/clk per SIMD, transcendentals 1/4 "
+                     "rate on it", 64),
     # GCN5: SIMD16, a wave64 instruction takes 4 clocks (2 per 32 lanes); quarter-rate
     # transcendentals 16 clocks per wave64 (8 per 32 lanes), on the same VALU.
     "gfx900": Model(2.0, 8.0, 8.0, 0.0,
-                    "AMD GCN5 (Vega ISA guide): SIMD16, 4 clk per wave64, transcendentals 1/4 rate"),
+                    "AMD GCN5 (Vega ISA guide): SIMD16, 4 clk per wave64, transcendentals "
+                    "1/4 rate", 64),
 }
+
+# The wave a BRDF Explorer fragment shader gets (an OpenGL pixel shader): GCN runs
+# wave64 only; on RDNA, AMD's compiler builds pixel shaders in wave64 and the other
+# stages in wave32 (LLVM AMDGPU's amdpal test for gfx1010: "Check that PS is wave64",
+# VS/GS/HS/CS wave32), so the wave64 counts here are what a fragment shader runs.
+FRAGMENT_WAVE = {**{t: 32 for t in ("sm_75", "sm_86", "sm_89", "sm_90")},
+                 **{t: 64 for t in ("gfx1100", "gfx1030", "gfx1010", "gfx900")}}

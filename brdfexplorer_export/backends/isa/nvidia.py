@@ -90,10 +90,12 @@ def ptx(source: str, sm: str) -> str:
                               None, None):
         raise CompileError("nvrtcCreateProgram failed")
     try:
-        # relocatable code: ptxas keeps a __noinline__ function's own body (whole-
-        # program mode would inline it into its one caller)
-        opts = [f"--gpu-architecture=compute_{sm[3:]}", "--use_fast_math", "-std=c++17",
-                "-rdc=true"]
+        # whole-program mode, as a driver builds a shader: constant tables sit in the
+        # constant bank at offsets known to ptxas (c[0x3][R + imm]); relocatable code
+        # (-rdc=true, ptxas -c) would load each table's address as a relocation (a MOV
+        # and a LEA per table) and add a BSSY/BSYNC pair. A __noinline__ function
+        # stays out of line here too, as a subroutine after its kernel's EXIT.
+        opts = [f"--gpu-architecture=compute_{sm[3:]}", "--use_fast_math", "-std=c++17"]
         arr = (ctypes.c_char_p * len(opts))(*[o.encode() for o in opts])
         status = lib.nvrtcCompileProgram(prog, len(opts), arr)
         size = ctypes.c_size_t()
@@ -119,7 +121,7 @@ def sass(source: str, sm: str):
         src, cubin = os.path.join(d, "x.ptx"), os.path.join(d, "x.cubin")
         with open(src, "w") as f:
             f.write(text)
-        r = subprocess.run([t["ptxas"], f"-arch={sm}", "-O3", "-c", "-v", src, "-o", cubin],
+        r = subprocess.run([t["ptxas"], f"-arch={sm}", "-O3", "-v", src, "-o", cubin],
                            capture_output=True, text=True)
         if r.returncode:
             raise CompileError(r.stderr)
@@ -131,13 +133,15 @@ def sass(source: str, sm: str):
 
 
 _FUNC = re.compile(r"^\s*\.text\.([A-Za-z_$][\w$]*):", re.M)
+# a subroutine inside its kernel's section, `$kernel$function:` (whole-program mode)
+_SUB = re.compile(r"^\s*\$[A-Za-z_]\w*\$([A-Za-z_]\w*):")
 _INSN = re.compile(r"/\*[0-9a-f]{4,}\*/\s+(.*?)\s*;")
 
 
 def _split(disasm: str) -> dict:
     out, cur = {}, None
     for line in disasm.splitlines():
-        m = _FUNC.match(line)
+        m = _FUNC.match(line) or _SUB.match(line)
         if m:
             cur = out.setdefault(m.group(1), [])
             continue
