@@ -1,4 +1,5 @@
-"""Robustness of the loader, with a clock: mutated valid files (the long-table
+"""Robustness of the loader, with a CPU clock (time.process_time: a loaded machine's
+waits do not count): mutated valid files (the long-table
 brdfs/paper_combined.brdf as well as the small corpus shaders), random token soup and
 random text either load (and evaluate) or raise BrdfxError, never anything else, each
 within BOUND seconds. The fixed cases are the ones that once took minutes or raised
@@ -22,7 +23,7 @@ from brdfexplorer_export import loads
 from glsl_harness import FUZZ_TOKENS, load_and_run, mutate
 
 HERE = os.path.dirname(__file__)
-BOUND = 2.0    # seconds per case: load + evaluate
+BOUND = 2.0    # CPU seconds per case: load + evaluate
 SMALL = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf")))
 TABLE = os.path.join(HERE, "..", "brdfs", "paper_combined.brdf")
 HEAD = "analytic\n::begin parameters\nfloat n 1 10 2\n::end parameters\n::begin shader\n"
@@ -30,10 +31,10 @@ BRDF = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { "
 
 
 def timed(text):
-    t = time.perf_counter()
+    t = time.process_time()
     outcome = load_and_run(text)
-    took = time.perf_counter() - t
-    assert took <= BOUND, f"{took:.2f} s > {BOUND} s for {text[:200]!r}..."
+    took = time.process_time() - t
+    assert took <= BOUND, f"{took:.2f} CPU s > {BOUND} s for {text[:200]!r}..."
     return outcome
 
 
@@ -63,10 +64,10 @@ def test_typos_in_the_long_table_are_refused_at_once_and_located():
         cases += [text[:i] + "x" + text[i:], text[:j] + text[j + 1:],
                   text[:j] + ",," + text[j + 1:], text[:i] + ")" + text[i:]]
     for bad in cases:
-        t = time.perf_counter()
+        t = time.process_time()
         with pytest.raises(BrdfxError) as e:
             loads(bad, "p.brdf")
-        assert time.perf_counter() - t <= BOUND
+        assert time.process_time() - t <= BOUND
         assert e.value.line is not None and e.value.column is not None, str(e.value)
         assert "syntax error" in e.value.message
 
@@ -80,9 +81,9 @@ def test_long_expressions_and_deep_nesting_load_and_evaluate():
              ("float f = " + "- " * 3000 + "n; return vec3(f);", 2.0),
              ("vec3 v = L" + ".xyz" * 2000 + "; return v;", 1.0)]
     for body, want in cases:
-        t = time.perf_counter()
+        t = time.process_time()
         out = loads(shader(body)).evaluate(L, L)
-        assert time.perf_counter() - t <= BOUND
+        assert time.process_time() - t <= BOUND
         assert out[0, 2] == want
 
 

@@ -111,10 +111,12 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
 
 # ------------------------------------------------------------------ NVIDIA counts
 def test_pow_on_sm_90_is_a_few_instructions():
-    """pow(c, n) with n per lane: log2, multiply, exp2 (and the return)."""
+    """pow(c, n) with n per lane: log2, multiply, exp2 (and the return, with at most
+    one move of the subroutine's calling convention)."""
     need("sm_90")
     r = isa.isa_cost(None, "sm_90", method="blinn_phong", lobe=True, n_mode="lane")
-    assert 3 <= r.counts["total"] <= 4, r.assembly
+    assert 3 <= r.counts["total"] <= 5, r.assembly
+    assert "RET" in r.assembly and r.counts["branch"] == 1
     assert r.counts["trans"] == 2 and "MUFU.LG2" in r.assembly and "MUFU.EX2" in r.assembly
     assert r.cycles["bound"] == r.cycles["trans"] == 16.0   # 2 MUFU at 8 clocks
 
@@ -277,3 +279,31 @@ def test_compiles_run_side_by_side_in_input_order(monkeypatch):
         parallel.set_jobs(None)
     assert [r.job.method for r in two] == list(NAMED)
     assert [r.counts for r in two] == [r.counts for r in one]
+
+
+def test_nvidia_tables_sit_in_the_constant_bank():
+    """Whole-program mode, as a driver builds it: a table is read at a constant-bank
+    offset (c[0x3][R + imm]), with no relocated address (MOV of a symbol) per table
+    and no BSSY/BSYNC in the lobe; the __noinline__ lobe is still counted apart."""
+    need("sm_90")
+    r = isa.isa_cost(None, "sm_90", method="paper_combined", lobe=True, n_mode="uniform")
+    assert "c[0x3][R" in r.assembly and "`(_Z" not in r.assembly
+    assert "BSSY" not in r.assembly and "BSYNC" not in r.assembly
+    assert r.counts["memory"] >= 4 and r.counts["total"] <= 48, r.assembly
+
+
+def test_amd_lobe_alone_leaves_out_the_harness():
+    """gfx1100 pow with n per lane: log, multiply, exp; the harness's index math,
+    loads and store are the identity lobe's, and subtracted (as on NVIDIA)."""
+    need("gfx1100")
+    r = isa.isa_cost(None, "gfx1100", method="blinn_phong", lobe=True, n_mode="lane")
+    assert (r.counts["alu"], r.counts["trans"], r.counts["memory"]) == (1, 2, 0), r.assembly
+    assert r.wave_size == 64 and r.to_json()["wave_size"] == 64
+
+
+def test_amd_compiles_are_wave64():
+    """A branch's mask is 64 bits wide (exec, vcc; no vcc_lo/exec_lo): wave64."""
+    need("gfx1100")
+    r = isa.isa_cost(None, "gfx1100", method="paper_combined", lobe=True)
+    assert "exec" in r.assembly or "vcc" in r.assembly or "s_cbranch" in r.assembly
+    assert "vcc_lo" not in r.assembly and "exec_lo" not in r.assembly

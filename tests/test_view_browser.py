@@ -96,9 +96,7 @@ def page(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("view")
     out = tmp / "view.html"
     write_view(FILES, out)
-    t0 = time.monotonic()
     dom = _Sections(dump_dom(out, f"dump=1&size={SIZE}", tmp))
-    print(f"\nchromium: {len(FILES)} files in {time.monotonic() - t0:.1f} s")
     return out, tmp, dom, dict(zip(display_names(FILES), FILES))
 
 
