@@ -298,3 +298,25 @@ def test_no_cache_writes_no_cache(tmp_path):
     assert r.returncode == 0, r.stderr
     assert cache.Store(str(tmp_path / "c")).info()["kinds"].get("fit-table") == 1
     assert sorted(os.listdir(tmp_path / "out")) == sorted(os.listdir(tmp_path / "out2"))
+
+
+def test_lobe_timings_are_reused_only_when_asked(tmp_path, monkeypatch, gl_context):
+    """bench/timing.time_lobes: the same run shares a timing; a later run times
+    afresh unless --reuse-timings, and then returns the very same Timing."""
+    from brdfexplorer_export.bench import timing
+    from brdfexplorer_export.bench.variants import Variant
+    calls = []
+    real = timing._time_lobes
+    monkeypatch.setattr(timing, "_time_lobes", lambda *a: calls.append(1) or real(*a))
+    vs = [Variant("schlick")]
+    kw = dict(repeats=1, target_ms=0.5, groups=4, inner=1)
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+    first, _ = timing.time_lobes(gl_context, vs, **kw)
+    timing.time_lobes(gl_context, vs, **kw)
+    assert len(calls) == 1                        # shared within the run
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+    third, _ = timing.time_lobes(gl_context, vs, **kw)
+    assert len(calls) == 2                        # a new run times again
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path), reuse_timings=True))
+    again, _ = timing.time_lobes(gl_context, vs, **kw)
+    assert len(calls) == 2 and again == third and set(first) == set(third)

@@ -27,6 +27,7 @@ n driven per evaluation), against an empty BRDF.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import re
@@ -36,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import cache
 from ..brdf import export
 from ..backends import gl
 from ..brdf.file import BrdfFile
@@ -363,7 +365,23 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
 def time_lobes(ctx, variants: list[Variant], *, extra: dict[str, tuple[str, str]] | None = None,
                repeats: int = 7, target_ms: float = 15.0, groups: int = 128,
                inner: int = 3, progress=None) -> tuple[dict[str, Timing], int]:
-    """Lobe-level cost of each variant (and of `extra` {key: (glsl, function)})."""
+    """Lobe-level cost of each variant (and of `extra` {key: (glsl, function)}).
+    Kept in the result cache as a timing: shared by the stages of one run, reused by
+    a later run only with --reuse-timings."""
+    parts = (renderer_of(ctx), [(v.id, v.glsl()) for v in variants],
+             sorted((extra or {}).items()), repeats, target_ms, groups, inner)
+    found = cache.store().get(cache.TIMING, parts)
+    if found is not None:
+        timings, iters = found
+        return {k: Timing(**t) for k, t in timings.items()}, iters
+    res, iters = _time_lobes(ctx, variants, extra, repeats, target_ms, groups, inner,
+                             progress)
+    cache.store().put(cache.TIMING, parts, ({k: dataclasses.asdict(t) for k, t in
+                                             res.items()}, iters))
+    return res, iters
+
+
+def _time_lobes(ctx, variants, extra, repeats, target_ms, groups, inner, progress):
     empty = lobe_program(ctx, "_empty", EMPTY_LOBE, "brdfx_empty")
     pow_prog = lobe_program(ctx, "_pow", POW_LOBE, "brdfx_pow")
     progs = [lobe_program(ctx, v.id, v.glsl(), v.function_name, v.cost_n_range())
