@@ -254,14 +254,16 @@ def test_counts_come_from_the_cache_until_the_compiler_changes(target, tmp_path,
     job = isa.Job(method="schlick", lobe=True)
     monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
     first = isa.isa_costs([job], target)[0]
+    compiles = len(calls)      # AMD: the lobe's program and its harness's
     monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))    # a new run
     again = isa.isa_costs([job], target)[0]
-    assert len(calls) == 1
+    assert compiles >= 1 and len(calls) == compiles
     assert (again.counts, again.registers, again.cycles, again.assembly) == \
         (first.counts, first.registers, first.cycles, first.assembly)
     version = backend.compiler_version()
     monkeypatch.setattr(backend, "compiler_version", lambda: version + " (another)")
-    assert isa.isa_costs([job], target)[0].counts == first.counts and len(calls) == 2
+    assert isa.isa_costs([job], target)[0].counts == first.counts
+    assert len(calls) == 2 * compiles
 
 
 def test_compiles_run_side_by_side_in_input_order(monkeypatch):

@@ -16,17 +16,20 @@ the SFU at a quarter of the FP32 rate as on AMD), "issue" one slot per instructi
 (backends/isa's "issue"; for opcount ALU + SFU).
 
 Every entry has the same shape: {"vs_pow": cycles / pow's cycles on the same target
-and scope, "tie": one cycle (the model's resolution) / pow's cycles, "cycles", ...}.
+and scope, "tie": the model's resolution (one vector ALU instruction's cycles on that
+target, e.g. half a cycle on gfx1100 in wave64; one op for opcount) / pow's cycles,
+"cycles", ...}.
 """
 from __future__ import annotations
 
 from ..backends import isa
+from ..backends.isa import cost
 from ..brdf import export
 from ..errors import BrdfxError
 from .variants import Variant
 
 POW = Variant("blinn_phong")
-RESOLUTION_CYCLES = 1.0
+RESOLUTION_CYCLES = 1.0     # opcount's: one operation
 REGIMES = ("issue", "trans")
 OPCOUNT = "opcount"
 OPCOUNT_SFU_RATE = 4
@@ -84,7 +87,8 @@ def _ratios(cycles: float, pow_cycles: float, target: str) -> tuple[float, float
     """(vs_pow, tie) of a count against pow's on the same target and scope."""
     if pow_cycles <= 0:
         raise BrdfxError(f"{target}: pow counted as {pow_cycles} cycles")
-    return cycles / pow_cycles, RESOLUTION_CYCLES / pow_cycles
+    step = cost.MODELS[target].alu if target in cost.MODELS else RESOLUTION_CYCLES
+    return cycles / pow_cycles, step / pow_cycles
 
 
 def _isa_entries(variants, jobs, target: str, regime: str) -> dict[str, dict]:
