@@ -39,3 +39,16 @@ def test_c_grids_are_shared_and_read_only():
     assert A.c_grid(37) is g and not g.flags.writeable
     with pytest.raises(ValueError):
         g[0] = 1.0
+
+
+def test_sweeps_of_every_evaluator_go_through_the_cache(tmp_path, monkeypatch):
+    """NumpyLobe and ReferenceLobe rows are cached and a hit equals the miss."""
+    from brdfexplorer_export import cache
+    from brdfexplorer_export.bench.variants import Variant
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+    v = Variant("schlick")
+    for ev, precision in ((A.NumpyLobe(), "float64"), (A.ReferenceLobe(), "float64")):
+        miss = A.sweep(ev, v, [4.0, 100.0], precision, quick=True)
+        monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+        hit = A.sweep(ev, v, [4.0, 100.0], precision, quick=True)
+        assert hit == miss and cache.store().hits == 1

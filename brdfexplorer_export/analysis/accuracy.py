@@ -210,7 +210,7 @@ class NumpyLobe:
     and n travel in L, so the evaluator runs exactly the exported GLSL text."""
     name = "numpy"
     identity = ("numpy",)      # the package's own evaluator: the cache key has its code
-    runs = GLLobe.runs
+    runs = staticmethod(GLLobe.runs)
 
     @staticmethod
     @functools.lru_cache(maxsize=256)
