@@ -22,7 +22,7 @@ from brdfexplorer_export import loads
 from glsl_harness import FUZZ_TOKENS, load_and_run, mutate
 
 HERE = os.path.dirname(__file__)
-BOUND = 2.0    # seconds per case: load + evaluate
+BOUND = 2.0    # CPU seconds per case: load + evaluate
 SMALL = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf")))
 TABLE = os.path.join(HERE, "..", "brdfs", "paper_combined.brdf")
 HEAD = "analytic\n::begin parameters\nfloat n 1 10 2\n::end parameters\n::begin shader\n"

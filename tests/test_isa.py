@@ -111,10 +111,12 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
 
 # ------------------------------------------------------------------ NVIDIA counts
 def test_pow_on_sm_90_is_a_few_instructions():
-    """pow(c, n) with n per lane: log2, multiply, exp2 (and the return)."""
+    """pow(c, n) with n per lane: log2, multiply, exp2 (and the return, with at most
+    one move of the subroutine's calling convention)."""
     need("sm_90")
     r = isa.isa_cost(None, "sm_90", method="blinn_phong", lobe=True, n_mode="lane")
-    assert 3 <= r.counts["total"] <= 4, r.assembly
+    assert 3 <= r.counts["total"] <= 5, r.assembly
+    assert "RET" in r.assembly and r.counts["branch"] == 1
     assert r.counts["trans"] == 2 and "MUFU.LG2" in r.assembly and "MUFU.EX2" in r.assembly
     assert r.cycles["bound"] == r.cycles["trans"] == 16.0   # 2 MUFU at 8 clocks
 
@@ -181,7 +183,9 @@ def test_radv_family_per_target():
 def test_cost_model_rules():
     c = {"alu": 40, "trans": 10, "scalar": 0, "memory": 0, "branch": 0, "other": 0,
          "total": 50}
-    assert cost.MODELS["gfx1100"].cycles(c) == {"issue": 50, "trans": 40, "bound": 50}
+    # RDNA3 in wave64: a VALU instruction is half a clock per 32 lanes (128 FMA/CU/clk)
+    assert cost.MODELS["gfx1100"].cycles(c) == {"issue": 25, "trans": 40, "bound": 40}
+    assert {t: m.wave for t, m in cost.MODELS.items()} == cost.FRAGMENT_WAVE
     assert cost.MODELS["gfx1030"].cycles(c) == {"issue": 80, "trans": 40, "bound": 80}
     assert cost.MODELS["sm_90"].cycles(c) == {"issue": 50, "trans": 80, "bound": 80}
     assert cost.MODELS["sm_75"].cycles(c)["issue"] == 80     # FP32 at half rate
@@ -232,3 +236,76 @@ def test_amd_disassembly_runs_of_repeated_instructions_count_in_full():
            "\ts_endpgm                     ; bfb00000\n")
     ins = cost.amd_instructions(asm)
     assert ins.count("v_mul_f32_e32 v2, v2, v2") == 10 and len(ins) == 11
+
+
+# ------------------------------------------------------------------ result cache
+@pytest.mark.parametrize("target", ["gfx1100", "sm_90"])
+def test_counts_come_from_the_cache_until_the_compiler_changes(target, tmp_path,
+                                                                monkeypatch):
+    """A second run reads the counts back (no compiler call) and they are the same;
+    another compiler version compiles afresh."""
+    need(target)
+    from brdfexplorer_export import cache
+    backend = amd if target in amd.TARGETS else nvidia
+    name = "compile_many" if backend is amd else "sass"
+    calls = []
+    real = getattr(backend, name)
+    monkeypatch.setattr(backend, name, lambda *a: calls.append(1) or real(*a))
+    job = isa.Job(method="schlick", lobe=True)
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+    first = isa.isa_costs([job], target)[0]
+    compiles = len(calls)      # AMD: the lobe's program and its harness's
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))    # a new run
+    again = isa.isa_costs([job], target)[0]
+    assert compiles >= 1 and len(calls) == compiles
+    assert (again.counts, again.registers, again.cycles, again.assembly) == \
+        (first.counts, first.registers, first.cycles, first.assembly)
+    version = backend.compiler_version()
+    monkeypatch.setattr(backend, "compiler_version", lambda: version + " (another)")
+    assert isa.isa_costs([job], target)[0].counts == first.counts
+    assert len(calls) == 2 * compiles
+
+
+def test_compiles_run_side_by_side_in_input_order(monkeypatch):
+    """--jobs 2: results in the jobs' order, the same as one at a time."""
+    need("gfx1100")
+    from brdfexplorer_export import cache, parallel
+    jobs = [isa.Job(method=m, lobe=True) for m in NAMED]
+    monkeypatch.setattr(cache, "_STORE", cache.Store(enabled=False))
+    parallel.set_jobs(2)
+    try:
+        two = isa.isa_costs(jobs, "gfx1100")
+        parallel.set_jobs(1)
+        one = isa.isa_costs(jobs, "gfx1100")
+    finally:
+        parallel.set_jobs(None)
+    assert [r.job.method for r in two] == list(NAMED)
+    assert [r.counts for r in two] == [r.counts for r in one]
+
+
+def test_nvidia_tables_sit_in_the_constant_bank():
+    """Whole-program mode, as a driver builds it: a table is read at a constant-bank
+    offset (c[0x3][R + imm]), with no relocated address (MOV of a symbol) per table
+    and no BSSY/BSYNC in the lobe; the __noinline__ lobe is still counted apart."""
+    need("sm_90")
+    r = isa.isa_cost(None, "sm_90", method="paper_combined", lobe=True, n_mode="uniform")
+    assert "c[0x3][R" in r.assembly and "`(_Z" not in r.assembly
+    assert "BSSY" not in r.assembly and "BSYNC" not in r.assembly
+    assert r.counts["memory"] >= 4 and r.counts["total"] <= 48, r.assembly
+
+
+def test_amd_lobe_alone_leaves_out_the_harness():
+    """gfx1100 pow with n per lane: log, multiply, exp; the harness's index math,
+    loads and store are the identity lobe's, and subtracted (as on NVIDIA)."""
+    need("gfx1100")
+    r = isa.isa_cost(None, "gfx1100", method="blinn_phong", lobe=True, n_mode="lane")
+    assert (r.counts["alu"], r.counts["trans"], r.counts["memory"]) == (1, 2, 0), r.assembly
+    assert r.wave_size == 64 and r.to_json()["wave_size"] == 64
+
+
+def test_amd_compiles_are_wave64():
+    """A branch's mask is 64 bits wide (exec, vcc; no vcc_lo/exec_lo): wave64."""
+    need("gfx1100")
+    r = isa.isa_cost(None, "gfx1100", method="paper_combined", lobe=True)
+    assert "exec" in r.assembly or "vcc" in r.assembly or "s_cbranch" in r.assembly
+    assert "vcc_lo" not in r.assembly and "exec_lo" not in r.assembly

@@ -19,7 +19,7 @@ from .. import __version__
 from ..errors import BrdfxError
 
 COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view",
-                   "translate")
+                   "translate", "cache")
 
 DEMO_STEPS = (("export", "demo_step", "demo_outputs"),
               ("analysis", "demo_figures", "figure_outputs"),
@@ -27,13 +27,55 @@ DEMO_STEPS = (("export", "demo_step", "demo_outputs"),
               ("view", "demo_step", "demo_outputs"),
               ("bench", "demo_step", "demo_outputs"))
 
+# Each command's module and one-line help, so that `brdfx --help`, `--version` and any
+# one command import only what they need (tests/test_cli_startup.py checks this table
+# against the modules' own parsers). A module missing here is imported every time.
+COMMANDS = {
+    "export": ("export", "write BRDF Explorer .brdf files"),
+    "coefficients": ("export", "print the paper's coefficients for some n"),
+    "polar": ("views", "BRDF Explorer's polar plot of one or more files"),
+    "cartesian": ("views", "value against theta_V in the plane of incidence"),
+    "sphere": ("views", "BRDF Explorer's lit sphere"),
+    "lobe3d": ("views", "the lobe over the hemisphere as a 3D surface"),
+    "figures": ("analysis", "the paper's Figures 2, 3, 4, 5, 6, 7, 8 regenerated from "
+                "the exported files"),
+    "paper": ("analysis", "the paper's claims table: paper value, measured value (float32 "
+              "file, float64 reference), holds"),
+    "check": ("analysis", "property checks of an analytic .brdf file"),
+    "bench": ("bench", "measure cost (GL compute shaders) and accuracy of every method; "
+              "Pareto chart, stability matrix, JSON"),
+    "select": ("bench", "the cheapest method (by measured cost) within a tolerance over "
+               "an n range"),
+    "isa": ("isa", "instruction counts and modelled cycles on GPUs (real GPU compilers, no "
+            "GPU needed)"),
+    "fit": ("fit", "the cheapest lobe (fitted families included) within a tolerance on a "
+            "target; writes its .brdf"),
+    "eval": ("eval", "evaluate a .brdf file's shader numerically (NumPy GLSL evaluator)"),
+    "view": ("view", "write one HTML page that shows the files in a browser (WebGL2, each "
+             "file's own GLSL)"),
+    "translate": ("translate", "the file's GLSL as CUDA C++, host C++17 or GLSL ES 3.00 source"),
+    "cache": ("cache", "the result cache (compiler counts, errors, fits): info or clear"),
+}
+# the commands that read the result cache or run compilers: --no-cache, --jobs, ...
+CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "figures")
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line and exit status 2, like every input error
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_of(argv) -> str | None:
+    """The command named in argv (the top level takes no option with a value)."""
+    for a in argv:
+        if not a.startswith("-"):
+            return a
+    return None
+
+
+def build_parser(argv=None, full: bool = True) -> argparse.ArgumentParser:
+    """The whole parser (full), or one with only argv's command built for real and
+    the others as placeholders with their help line (what main uses)."""
     parser = _Parser(prog="brdfx", description="Fast specular lobes for Disney's BRDF "
                      "Explorer: export, re-execute, validate, benchmark.")
     parser.add_argument("--version", action="version", version=f"brdfx {__version__}")
@@ -46,14 +88,28 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--force", action="store_true",
                       help="overwrite files there that brdfx did not write")
     demo.set_defaults(func=run_demo)
+    want = _command_of(sys.argv[1:] if argv is None else argv)
+    lazy = {m for m, _ in COMMANDS.values()}
     for name in COMMAND_MODULES:
-        importlib.import_module(f".{name}", __package__).add_commands(sub)
+        if full or name not in lazy or want == "demo" or COMMANDS.get(want, ("",))[0] == name:
+            importlib.import_module(f".{name}", __package__).add_commands(sub)
+        else:
+            for c, (m, text) in COMMANDS.items():
+                if m == name:
+                    sub.add_parser(c, help=text, add_help=False)
+    if full or want in CACHED:
+        from .common import add_cache
+        for c in CACHED:
+            if full or c == want:
+                add_cache(sub.choices[c])
     return parser
 
 
 def run_demo(args) -> int:
     import os
+    import time
     from .. import outputs
+    t0 = time.perf_counter()
     out = args.output
     steps = [(importlib.import_module(f".{module}", __package__), func, files)
              for module, func, files in DEMO_STEPS]
@@ -64,6 +120,7 @@ def run_demo(args) -> int:
         lines = [f"brdfx demo {__version__}: output in {os.path.abspath(out)}"]
         for module, func, _ in steps:
             lines += getattr(module, func)(out, args, plan)
+    lines.append(f"brdfx demo: done in {time.perf_counter() - t0:.0f} s")
     print("\n".join(lines))
     return 0
 
@@ -85,13 +142,15 @@ def _main(argv) -> int:
         # are results here (reported as such in tables and checks), not accidents.
         warnings.simplefilter("ignore", RuntimeWarning)
         warnings.formatwarning = _one_line_warning
-        parser = build_parser()
+        parser = build_parser(argv, full=False)
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
             return int(exc.code or 0)
         from .. import outputs
         from ..glsl import work
+        from .common import apply_cache
+        apply_cache(args)
         # one plan per command: no write of it may replace one of its input files
         inputs = [getattr(args, k, None) for k in ("file", "brdfs")] + list(
             getattr(args, "files", None) or ())

@@ -12,7 +12,10 @@ program that reads L, V, N, X, Y per lane, calls BRDF and stores the result (so 
 loads and stores are in its counts); a lobe alone (`lobe=True`) is the registry's
 `lobe_<name>(c, n)` with n uniform (as from a slider) or per lane: on NVIDIA it is
 kept in a `__noinline__` function and only that function is counted, on AMD (no
-calls) the compute program around it is counted too.
+calls) the compute program less the same harness around `return c` (its index
+math, loads and store), so both scopes are the lobe's own instructions. AMD code is
+wave64 (RADV compiles compute at 64 lanes on every family here, as AMD's compilers
+build pixel shaders); each report states its wave size (cost.FRAGMENT_WAVE).
 """
 from __future__ import annotations
 
@@ -20,7 +23,7 @@ import os
 import re
 from dataclasses import dataclass, field
 
-from ... import lobes
+from ... import cache, lobes, parallel
 from ...brdf import export
 from ...brdf.file import load_file, loads_file
 from ...errors import BrdfxError
@@ -67,8 +70,13 @@ class IsaReport:
     def to_json(self) -> dict:
         j = self.job
         return {"file": j.source, "method": j.method, "lobe": j.lobe,
-                "n_mode": j.n_mode if j.lobe else None, "counts": self.counts,
-                "registers": self.registers, "cycles": self.cycles}
+                "n_mode": j.n_mode if j.lobe else None, "wave_size": self.wave_size,
+                "counts": self.counts, "registers": self.registers, "cycles": self.cycles}
+
+    @property
+    def wave_size(self) -> int:
+        """The lanes of a wave as compiled (and as a fragment shader runs there)."""
+        return cost.MODELS[self.target].wave
 
 
 def available_targets() -> dict:
@@ -96,7 +104,9 @@ def isa_cost(source=None, target="gfx1100", *, method=None, lobe=False,
 
 
 def isa_costs(jobs, target: str) -> list[IsaReport]:
-    """Reports for every job on target, in order (compiles cached per process)."""
+    """Reports for every job on target, in order. Compiles run side by side
+    (parallel.jobs()) and are kept in the result cache under the compiled text, the
+    target and the compilers' versions."""
     check_target(target)
     for j in jobs:
         if j.n_mode not in N_MODES:
@@ -109,7 +119,7 @@ def isa_costs(jobs, target: str) -> list[IsaReport]:
             raise BrdfxError("lobe code needs its function name and lobe=True")
     if target in amd.TARGETS:
         return _amd(jobs, target)
-    return [_nvidia(j, target) for j in jobs]
+    return _nvidia_all(jobs, target)
 
 
 # ------------------------------------------------------------------ sources
@@ -141,9 +151,6 @@ def _lobe_code(j: Job) -> tuple[str, str]:
 
 
 # ------------------------------------------------------------------ AMD
-_AMD_CACHE: dict = {}
-
-
 def _amd_glsl(j: Job) -> str:
     if j.lobe:
         code, fn = _lobe_code(j)
@@ -153,31 +160,76 @@ def _amd_glsl(j: Job) -> str:
     return amd.file_glsl(bf.parameters, bf.shader)
 
 
-def _amd(jobs, target) -> list[IsaReport]:
-    texts = [_amd_glsl(j) for j in jobs]
-    todo = {}
-    for t, j in zip(texts, jobs):
-        if (target, t) not in _AMD_CACHE and t not in todo:
-            try:
-                todo[t] = amd.spirv(t)
-            except amd.CompileError as exc:
-                raise BrdfxError(f"glslang refused the shader: {exc}", j.source) from None
+def _compiled(target: str, version: str, texts, compile_all) -> dict:
+    """{text: compiler result} for the distinct texts: from the result cache, the rest
+    by compile_all(texts) -> results (in order), which are then cached."""
+    store = cache.store()
+    got, todo = {}, []
+    for t in dict.fromkeys(texts):
+        hit = store.get("isa", (target, version, t))
+        if hit is None:
+            todo.append(t)
+        else:
+            got[t] = hit
     if todo:
+        for t, r in zip(todo, compile_all(todo)):
+            store.put("isa", (target, version, t), r)
+            got[t] = r
+    return got
+
+
+def _amd_compile_all(texts, jobs, target) -> list:
+    """glslang on every text, then RADV, both side by side (parallel.jobs())."""
+    source = {t: j.source for t, j in zip(texts, jobs)}   # the harness: None
+
+    def compile_all(todo):
+        def spirv(t):
+            try:
+                return amd.spirv(t)
+            except amd.CompileError as exc:
+                raise BrdfxError(f"glslang refused the shader: {exc}",
+                                 source.get(t)) from None
+        modules = parallel.map_ordered(spirv, todo)
+        # one RADV worker per run of modules (a worker's device set-up is paid once)
+        runs = parallel.chunks(modules, parallel.jobs())
         try:
-            results = amd.compile_many(list(todo.values()), target)
+            return [r for rs in parallel.map_ordered(
+                lambda m: amd.compile_many(m, target), runs) for r in rs]
         except (amd.CompileError, amd.ToolMissing) as exc:
             raise BrdfxError(str(exc)) from None
-        for t, r in zip(todo, results):
-            _AMD_CACHE[(target, t)] = r
+    return compile_all
+
+
+# A lobe alone on AMD (no calls to count apart) is its program less the same harness
+# around `return c`: the index math, the loads of c and the store are not the lobe's,
+# as on NVIDIA, where the __noinline__ function alone is counted.
+_IDENTITY = ("float brdfx_identity(float c, float n)\n{\n    return c;\n}\n",
+             "brdfx_identity")
+
+
+def _amd_counts(r: dict) -> dict:
+    # the disassembly goes on past the program into its constant data (tables)
+    insns = cost.amd_instructions(r["assembly"])[:r["stats"]["Instructions"]]
+    return cost.count(insns, cost.amd_class)
+
+
+def _amd(jobs, target) -> list[IsaReport]:
+    texts = [_amd_glsl(j) for j in jobs]
+    harness = {m: amd.lobe_glsl(*_IDENTITY, m) for m in sorted({j.n_mode for j in jobs
+                                                                 if j.lobe})}
     version = amd.compiler_version()
+    compiled = _compiled(target, version, texts + list(harness.values()),
+                         _amd_compile_all(texts, jobs, target))
     model = cost.MODELS[target]
     out = []
     for t, j in zip(texts, jobs):
-        r = _AMD_CACHE[(target, t)]
+        r = compiled[t]
         st = r["stats"]
-        # the disassembly goes on past the program into its constant data (tables)
-        insns = cost.amd_instructions(r["assembly"])[:st["Instructions"]]
-        counts = cost.count(insns, cost.amd_class)
+        counts = _amd_counts(r)
+        if j.lobe:
+            base = _amd_counts(compiled[harness[j.n_mode]])
+            counts = {k: max(0, counts[k] - base[k]) for k in cost.CLASSES}
+            counts["total"] = sum(counts.values())
         regs = {"vgpr": st.get("VGPRs"), "sgpr": st.get("SGPRs"),
                 "spilled_vgpr": st.get("Spilled VGPRs"), "spilled_sgpr": st.get("Spilled SGPRs")}
         out.append(IsaReport(target, version, j, counts, regs, model.cycles(counts),
@@ -186,7 +238,6 @@ def _amd(jobs, target) -> list[IsaReport]:
 
 
 # ------------------------------------------------------------------ NVIDIA
-_NV_CACHE: dict = {}
 _KERNEL_FILE = """
 extern "C" __global__ void brdfx_entry(const float *__restrict__ in, float *__restrict__ out)
 {
@@ -232,16 +283,25 @@ def cuda_source(j: Job) -> tuple[str, str]:
     return (cuda.header() + device + _KERNEL_FILE % printer.function_name("BRDF"), ENTRY)
 
 
-def _nvidia(j: Job, target) -> IsaReport:
-    src, fn = cuda_source(j)
-    key = (target, src)
-    if key not in _NV_CACHE:
+def _nvidia_all(jobs, target) -> list[IsaReport]:
+    sources = [cuda_source(j) for j in jobs]
+    version = nvidia.compiler_version()
+    where = {src: j.source for (src, _), j in zip(sources, jobs)}
+
+    def compile_one(src):
         try:
-            _NV_CACHE[key] = nvidia.sass(src, target)
+            return nvidia.sass(src, target)
         except nvidia.CompileError as exc:
             raise BrdfxError(f"the CUDA translation did not compile for {target}: "
-                             f"{str(exc).strip()[:2000]}", j.source) from None
-    functions, regs = _NV_CACHE[key]
+                             f"{str(exc).strip()[:2000]}", where[src]) from None
+    got = _compiled(target, version, [src for src, _ in sources],
+                    lambda todo: parallel.map_ordered(compile_one, todo))
+    return [_nvidia_report(j, target, got[src], fn, version)
+            for (src, fn), j in zip(sources, jobs)]
+
+
+def _nvidia_report(j: Job, target, compiled, fn, version) -> IsaReport:
+    functions, regs = compiled
     sass = functions[fn]
     ops = cost.nvidia_instructions(sass)
     counts = cost.count(ops, cost.nvidia_class)
@@ -251,7 +311,7 @@ def _nvidia(j: Job, target) -> IsaReport:
     # highest register it touches (R0..Rk: k + 1)
     used = regs.get(fn) or 1 + max((int(r) for _, t in sass for r in _REG.findall(t)),
                                    default=-1)
-    return IsaReport(target, nvidia.compiler_version(), j, counts, {"registers": used},
+    return IsaReport(target, version, j, counts, {"registers": used},
                      model.cycles(counts), model.source, text)
 
 
