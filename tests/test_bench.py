@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from brdfexplorer_export.analysis import accuracy
+from brdfexplorer_export.backends import gl
 from brdfexplorer_export.bench import timing
 from brdfexplorer_export import cli
 from brdfexplorer_export import lobes
@@ -69,7 +70,7 @@ def test_baseline_is_subtracted_and_slow_method_measures_slower(ctx, with_slow_m
     res, iters = timing.time_lobes(ctx, [slow], repeats=5, target_ms=6.0, groups=64)
     # the same again with an empty-lobe copy measured side by side
     empty = timing.lobe_program(ctx, "_empty", timing.EMPTY_LOBE, "brdfx_empty")
-    pow_prog = timing.lobe_program(ctx, "_pow", timing.POW_LOBE, "brdfx_pow")
+    pow_prog = timing.lobe_program(ctx, "_pow", timing.POW.glsl(), timing.POW.function_name)
     res2 = timing.time_programs(ctx, [empty_copy], empty, pow_prog, groups=64, iters=iters,
                                repeats=5)
     evals = 64 * timing.LOCAL_SIZE * iters
@@ -206,15 +207,22 @@ def test_select_picks_the_cheapest_within_tolerance():
 
 def test_select_judges_by_the_worst_target_and_ties_go_to_accuracy():
     # spherical_gaussian is cheapest on llvmpipe but the dearest on sm_90: the worst
-    # target decides, so exp2_log2 wins (0.95 on its worst target, gfx-like)
+    # target decides, so exp2_log2 wins (0.85 on its worst target, gfx-like)
     costs = {"llvmpipe": {"blinn_phong": (1.0, 0.01), "schlick": (0.1, 0.01),
-                          "spherical_gaussian": (0.3, 0.01), "exp2_log2": (0.9, 0.01)},
+                          "spherical_gaussian": (0.3, 0.01), "exp2_log2": (0.8, 0.01)},
              "sm_90": {"blinn_phong": (1.0, 0.06), "schlick": (0.5, 0.06),
-                       "spherical_gaussian": (2.0, 0.06), "exp2_log2": (0.95, 0.06)}}
+                       "spherical_gaussian": (2.0, 0.06), "exp2_log2": (0.85, 0.06)}}
     c = _cands(costs)
     w = sel.choose(c, 2e-3)
-    assert w.label == "exp2_log2" and w.worst == (0.95, "sm_90")
+    assert w.label == "exp2_log2" and w.worst == (0.85, "sm_90")
     assert "selected" in w.reason and "sm_90" in w.reason
+    # a tie at equal error goes to the simpler method: blinn_phong, the first of pow's
+    # spellings in the registry's order, whichever of the two measured cheaper
+    costs["sm_90"]["exp2_log2"] = (0.95, 0.06)
+    c = _cands(costs)
+    w = sel.choose(c, 2e-3)
+    assert w.label == "blinn_phong" and "simpler" in w.reason
+    assert "as accurate and simpler" in {x.label: x for x in c}["exp2_log2"].reason
     # within one resolution step of the cheapest, the more accurate one wins
     costs["sm_90"]["exp2_log2"] = (0.99, 0.06)
     costs["llvmpipe"]["exp2_log2"] = (0.9, 0.01)
@@ -281,8 +289,8 @@ def small_registry(monkeypatch):
 def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
     out = tmp_path / "b"
     js = tmp_path / "r.json"
-    assert cli.main(["bench", "--quick", "--repeats", "3", "-o", str(out),
-                     "--json", str(js)]) == 0
+    assert cli.main(["bench", "--quick", "--repeats", "3", "--target", "llvmpipe",
+                     "-o", str(out), "--json", str(js)]) == 0
     printed = capsys.readouterr().out
     assert "x pow" in printed and "n=10000" in printed
     data = json.loads(js.read_text())
@@ -301,13 +309,13 @@ def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
         assert (out / name).stat().st_size > 0
     # a second run may overwrite its own files; a foreign file is refused
     (out / "pareto.png").write_text("not ours")
-    assert cli.main(["bench", "--quick", "-o", str(out)]) == 2
+    assert cli.main(["bench", "--quick", "--target", "llvmpipe", "-o", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
     assert (out / "pareto.png").read_text() == "not ours"
 
 
 def test_bench_gpu_backend_refused_cleanly_without_gpu(ctx, tmp_path, capsys):
-    if not timing.is_software(ctx.info["GL_RENDERER"]):
+    if not gl.is_software(ctx.info["GL_RENDERER"]):
         pytest.skip("a GPU is present")
     assert cli.main(["bench", "--target", "gpu", "-o", str(tmp_path)]) == 2
     assert "gpu" in capsys.readouterr().err

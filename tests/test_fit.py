@@ -9,7 +9,7 @@ import pytest
 
 from brdfexplorer_export import lobes
 from brdfexplorer_export.backends import gl, isa
-from brdfexplorer_export.bench import choose, counted, fit
+from brdfexplorer_export.bench import choose, counted, fit, targets
 from brdfexplorer_export.bench.variants import Variant
 from brdfexplorer_export.brdf import export
 from brdfexplorer_export.cli import main
@@ -85,10 +85,14 @@ def test_fit_cli_writes_the_winner(gl_context, tmp_path, capsys):
     assert "selected:" in out and "fit_sq_d3_k3/literal:n=300" in out
     brdfs = list(tmp_path.glob("*.brdf"))
     assert len(brdfs) == 1 and (tmp_path / (brdfs[0].stem + ".txt")).exists()
+    # the fitted winner's name is marked fit_ once, not twice
+    won = re.search(r"^selected: (fit_\S+)/literal:n=300,", out, re.M).group(1)
+    assert brdfs[0].name == f"{won}_literal_n300.brdf"
     # an impossible tolerance selects nothing: exit status 1
     assert main(["fit", "--target", "opcount", "--n", "300", "--quick", "--tolerance",
                  "1e-12", "-o", str(tmp_path)]) == 1
     assert main(["fit", "--target", "no_such_gpu", "--n", "300", "-o", str(tmp_path)]) == 2
+    assert "brdfx: error: argument --target" in capsys.readouterr().err
     assert main(["fit", "--target", "opcount", "--n", "300", "--regime", "bogus",
                  "-o", str(tmp_path)]) == 2
 
@@ -99,7 +103,7 @@ def test_fit_json_file(gl_context, tmp_path, capsys):
                  str(tmp_path / "o"), "--json", str(out)]) == 0
     assert "selected:" in capsys.readouterr().out      # the table still on stdout
     data = json.loads(out.read_text())
-    assert data["target"] == "opcount" and "lobe alone" in data["cost"]
+    assert data["targets"] == ["opcount"] and "lobe alone" in data["cost"]["opcount"]
     live = [c for c in data["candidates"] if c["error_gl"] is not None]
     assert live and data["winner"] in {c["id"] for c in live if c["kept"]}
     for c in live:
@@ -107,17 +111,24 @@ def test_fit_json_file(gl_context, tmp_path, capsys):
 
 
 def test_fit_run_is_choose_on_unified_candidates(gl_context):
-    """fit.run: choose.Candidates, both errors kept, the larger counting, costs in the
-    one entry shape, and the winner by choose.choose's rule."""
-    cands, win, metric = fit.run("opcount", 300.0, 300.0, tolerance=TOL, ctx=gl_context,
-                                 quick=True)
+    """fit's request is choose.select, called from Python without argparse:
+    choose.Candidates, both errors kept, the larger counting, costs in the one entry
+    shape only for the candidates within the tolerance (pruned before paying), and the
+    winner by choose.choose's rule."""
+    got = choose.select(300.0, 300.0, targets=targets.parse(["opcount"]), tolerance=TOL,
+                        regime="issue", quick=True, evaluator=True, whole_files=True)
+    cands, win, metric = got.candidates, got.winner, got.metric
     assert metric == "lobe_max_abs" and isinstance(win, choose.Candidate)
+    assert got.decided_by == "opcount" and got.costs is win.costs
     live = [c for c in cands if c.variant is not None]
     by = {c.label: c for c in live}
     for c in live:
         gl_err, ev_err = c.extra["error_gl"], c.extra["error_evaluator"]
         assert c.max_error == max(gl_err, ev_err)
         assert c.extra["error_on"] == ("Mesa" if gl_err >= ev_err else "evaluator")
+        if c.max_error > TOL:                    # cannot win: never costed
+            assert not c.costs and "not costed" in c.reason
+            continue
         e = c.costs["opcount"]
         assert {"vs_pow", "tie", "cycles", "alu", "sfu"} <= set(e) and e["timed"] is False
         assert e["cycles"] == e["alu"] + e["sfu"]       # regime issue: one slot each

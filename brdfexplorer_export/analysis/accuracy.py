@@ -33,6 +33,7 @@ import functools
 import numpy as np
 
 from .. import lobes
+from ..backends import gl
 from ..brdf.file import BrdfFile
 from ..errors import BrdfxError
 from ..bench.variants import Variant
@@ -113,66 +114,18 @@ def metrics(c: np.ndarray, f: np.ndarray, exact: np.ndarray) -> dict:
 
 # ---------------------------------------------------------------- evaluators
 
-_EVAL_HARNESS = """#version 430
-layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer BrdfxIn { vec2 brdfx_cn[]; };
-layout(std430, binding = 1) writeonly buffer BrdfxOut { float brdfx_f[]; };
-uniform uint brdfx_count;
-%(lobe)s
-void main()
-{
-    uint i = gl_GlobalInvocationID.x;
-    if (i < brdfx_count)
-        brdfx_f[i] = %(call)s(brdfx_cn[i].x, brdfx_cn[i].y);
-}
-"""
-
-
 class GLLobe:
-    """Variants' lobe functions compiled as GLSL 4.30 compute shaders (float32)."""
+    """Variants' lobe functions compiled as GLSL 4.30 compute shaders (float32), run
+    through the GL door (backends/gl.py)."""
     name = "gl"
 
     def __init__(self, ctx):
         self.ctx = ctx
-        self._progs: dict[str, object] = {}
-
-    def program(self, glsl: str, function_name: str):
-        key = glsl + "\0" + function_name
-        if key not in self._progs:
-            src = _EVAL_HARNESS % {"lobe": glsl, "call": function_name}
-            try:
-                self._progs[key] = self.ctx.compute_shader(src)
-            except Exception as exc:
-                lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
-                errs = [ln for ln in lines if "error" in ln.lower()] or lines[:3]
-                raise BrdfxError(f"GLSL compiler: {' '.join(errs[:2])[:300]}") from None
-        return self._progs[key]
-
-    def run(self, glsl: str, function_name: str, c, n) -> np.ndarray:
-        c32 = np.asarray(c, dtype=np.float32).ravel()
-        n32 = np.broadcast_to(np.asarray(n, dtype=np.float32), np.shape(c)).ravel()
-        count = c32.size
-        if count == 0:
-            return np.zeros(np.shape(c), dtype=np.float32)
-        prog = self.program(glsl, function_name)
-        data = np.ascontiguousarray(np.stack([c32, n32], axis=1))
-        inp = self.ctx.buffer(data.tobytes())
-        out = self.ctx.buffer(reserve=count * 4)
-        try:
-            inp.bind_to_storage_buffer(0)
-            out.bind_to_storage_buffer(1)
-            prog["brdfx_count"].value = count
-            prog.run((count + 63) // 64)
-            res = np.frombuffer(out.read(), dtype=np.float32).copy()
-        finally:
-            inp.release()
-            out.release()
-        return res.reshape(np.shape(c))
 
     def __call__(self, variant: Variant, c, n, precision: str = "float32") -> np.ndarray:
         if precision != "float32":
             raise BrdfxError(f"the GL backend computes in float32 only, not {precision}")
-        return self.run(variant.glsl(), variant.function_name, c, n)
+        return gl.lobe_run(self.ctx, variant.glsl(), variant.function_name, c, n)
 
 
 class NumpyLobe:
@@ -260,12 +213,8 @@ def variant_ns(variant: Variant, ns) -> list[float]:
 def errors_for(variant: Variant, gl_eval, f64_eval, ns, *, quick=False) -> list[dict]:
     """float32 (as compiled on the GL device) and float64 errors over the served ns."""
     ns = variant_ns(variant, ns)
-    rows = sweep(gl_eval, variant, ns, "float32", quick=quick)
-    try:
-        rows += sweep(f64_eval, variant, ns, "float64", quick=quick)
-    except ValueError:
-        pass
-    return rows
+    return (sweep(gl_eval, variant, ns, "float32", quick=quick)
+            + sweep(f64_eval, variant, ns, "float64", quick=quick))
 
 
 def worst(rows, metric: str, precision: str = "float32", lo=-np.inf, hi=np.inf) -> float:

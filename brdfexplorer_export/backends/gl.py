@@ -1,9 +1,13 @@
-"""A real GLSL compiler: run a .brdf snippet in Mesa (llvmpipe) or a GPU via moderngl/EGL.
+"""The one door to a real GLSL compiler: Mesa (llvmpipe) or a GPU via moderngl/EGL.
 
-The snippet is pasted into a `#version 410` vertex shader built like BRDF Explorer's
-templates (one uniform per parameter: floats, then bools, then colours) and run with
-transform feedback, one vertex per sample, so the compiler sees exactly what BRDF
-Explorer's views give it. Compile errors are mapped back to lines of the .brdf file.
+Everything the project runs on GL goes through here: the context and the device choice
+(`context`, `device`), one compiler of compute shaders with located errors
+(`compute_shader`) and one runner (`run`: float32 storage buffers in, one float32
+buffer out). On top of it: `GLProgram`, a .brdf file's BRDF() in a GLSL 4.30 compute
+shader (one uniform per parameter, declared as BRDF Explorer's templates declare them:
+floats, then bools, then colours), and `lobe_values`, a lobe function f(c, n) alone.
+The bench's timing harness compiles with `compute_shader` and dispatches the same
+programs; compile errors are mapped back to lines of the .brdf file.
 """
 from __future__ import annotations
 
@@ -16,143 +20,216 @@ import numpy as np
 from ..brdf.file import BrdfFile, load_file
 from ..errors import BrdfxError
 
+LOCAL_SIZE = 64
+SOFTWARE = ("llvmpipe", "softpipe", "swrast", "lavapipe")
+KINDS = ("llvmpipe", "gpu")
+
 
 class GLUnavailable(RuntimeError):
-    """No OpenGL 4.1+ context could be created (no EGL, no Mesa, no moderngl)."""
+    """No OpenGL 4.3+ context could be created (no EGL, no Mesa, no moderngl)."""
 
 
-@functools.lru_cache(maxsize=1)
-def _create_context():
+def _standalone(**kw):
     try:
         import moderngl
     except ImportError as exc:
         raise GLUnavailable(f"moderngl is not installed ({exc})") from None
     try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=410)
+        return moderngl.create_standalone_context(backend="egl", require=430, **kw)
     except Exception as exc:  # moderngl raises plain Exception for EGL failures
-        raise GLUnavailable(f"no EGL OpenGL context: {exc}") from None
-    # a standalone EGL context has no default framebuffer, and a draw call (even one
-    # with rasterizer discard, as transform feedback uses) fails without one
-    ctx.brdfx_framebuffer = ctx.simple_framebuffer((1, 1))
-    ctx.brdfx_framebuffer.use()
-    return ctx
+        raise GLUnavailable(f"no EGL OpenGL 4.3 context: {exc}") from None
+
+
+@functools.lru_cache(maxsize=1)
+def _create_context():
+    return _standalone()
 
 
 def context():
     """The shared standalone context (EGL; llvmpipe here, a GPU where one is present),
-    made current and with its framebuffer bound: creating another context (the bench
-    probes EGL devices) makes that one current, and other code may bind another
-    framebuffer or none in between."""
+    made current: creating another context (device() probes EGL devices) makes that
+    one current."""
     ctx = _create_context()
     ctx.__enter__()  # eglMakeCurrent; moderngl keeps no stack that needs unwinding
-    ctx.brdfx_framebuffer.use()
     return ctx
 
 
-def renderer() -> str:
-    info = context().info
+def renderer(ctx=None) -> str:
+    info = (ctx or context()).info
     return f"{info['GL_RENDERER']} / {info['GL_VERSION']}"
 
 
-_WRAPPER_HEAD = "#version 410\n"
-_WRAPPER_TAIL = """
-in vec3 brdfx_in_L;
-in vec3 brdfx_in_V;
-in vec3 brdfx_in_N;
-in vec3 brdfx_in_X;
-in vec3 brdfx_in_Y;
-out vec3 brdfx_out;
+def is_software(renderer_name: str) -> bool:
+    return any(s in renderer_name.lower() for s in SOFTWARE)
+
+
+def kind_of(ctx) -> str:
+    return "llvmpipe" if is_software(ctx.info["GL_RENDERER"]) else "gpu"
+
+
+_OTHER: dict[str, object] = {}
+
+
+def device(kind: str = "llvmpipe"):
+    """A GL 4.3+ context of the asked kind: llvmpipe (software) or a GPU: the shared
+    context when it is of that kind, else the first EGL device that is (tried once per
+    process). BrdfxError when none fits."""
+    if kind not in KINDS:
+        raise BrdfxError(f"no GL device of kind {kind!r} (choose from {', '.join(KINDS)})")
+    try:
+        ctx = context()
+    except GLUnavailable as exc:
+        raise BrdfxError(f"{kind}: {exc}") from None
+    if kind_of(ctx) == kind:
+        return ctx
+    if kind not in _OTHER:
+        _OTHER[kind] = None
+        for index in range(8):
+            try:
+                other = _standalone(device_index=index)
+            except GLUnavailable:   # no device at this index: the list has ended
+                break
+            if kind_of(other) == kind:
+                _OTHER[kind] = other
+                break
+            other.release()
+    if _OTHER[kind] is None:
+        raise BrdfxError(f"{kind}: no such EGL device here (the default context is "
+                         f"{ctx.info['GL_RENDERER']})")
+    _OTHER[kind].__enter__()
+    return _OTHER[kind]
+
+
+# ---------------------------------------------------------------- compile and run
+
+_MESA_LINE = re.compile(r"^\s*\d+:(\d+)\((\d+)\):\s*(.*)$")
+
+
+def _compile_error(log: str, what: str, bf: BrdfFile | None, first_line: int) -> BrdfxError:
+    """The first compiler message, located in the .brdf file where possible."""
+    for raw in log.splitlines():
+        m = _MESA_LINE.match(raw)
+        if m and bf is not None:
+            line, col, msg = int(m.group(1)), int(m.group(2)), m.group(3)
+            file_line = bf.file_line(line - first_line + 1)
+            return BrdfxError(f"GLSL compiler: {msg}", bf.path, file_line,
+                              col if file_line else None)
+    lines = [ln.strip() for ln in log.splitlines() if ln.strip()]
+    errs = [ln for ln in lines if "error" in ln.lower()] or lines[:3]
+    text = " ".join(errs[:2])[:300] if errs else "unknown error"
+    return BrdfxError(f"GLSL compiler ({what}): {text}", bf.path if bf else None)
+
+
+def compute_shader(ctx, source: str, what: str, bf: BrdfFile | None = None,
+                   first_line: int = 0):
+    """source compiled as a compute shader on ctx; a compile error is a BrdfxError
+    (located in bf when the snippet starts at first_line of source)."""
+    try:
+        return ctx.compute_shader(source)
+    except Exception as exc:  # moderngl reports compile errors as plain Exception
+        raise _compile_error(str(exc), what, bf, first_line) from None
+
+
+def set_uniforms(shader, values: dict) -> None:
+    """Set the uniforms the compiler kept (an unused one is removed: skipped)."""
+    for name, value in values.items():
+        if name in shader:
+            shader[name].value = value
+
+
+def run(ctx, shader, count: int, inputs=(), out_per_item: int = 1,
+        uniforms: dict | None = None) -> np.ndarray:
+    """Dispatch shader over count items: inputs (float32 arrays) bound to storage
+    buffers 0, 1, ..., the output (count x out_per_item float32) to the next binding,
+    `brdfx_count` set to count. Returns the output, shape (count, out_per_item)."""
+    bufs = [ctx.buffer(np.ascontiguousarray(a, dtype=np.float32).tobytes())
+            for a in inputs]
+    out = ctx.buffer(reserve=max(count * out_per_item, 1) * 4)
+    try:
+        for i, b in enumerate(bufs):
+            b.bind_to_storage_buffer(i)
+        out.bind_to_storage_buffer(len(bufs))
+        set_uniforms(shader, {**(uniforms or {}), "brdfx_count": count})
+        shader.run((count + LOCAL_SIZE - 1) // LOCAL_SIZE)
+        res = np.frombuffer(out.read(), dtype=np.float32)[:count * out_per_item].copy()
+    finally:
+        for b in bufs:
+            b.release()
+        out.release()
+    return res.reshape(count, out_per_item)
+
+
+# ---------------------------------------------------------------- a .brdf file
+
+_FILE_HEAD = f"""#version 430
+layout(local_size_x = {LOCAL_SIZE}) in;
+layout(std430, binding = 0) readonly buffer BrdfxIn {{ float brdfx_in[]; }};
+layout(std430, binding = 1) writeonly buffer BrdfxOut {{ float brdfx_out[]; }};
+uniform uint brdfx_count;
+"""
+_FILE_TAIL = """
+vec3 brdfx_vec(uint i, uint k)
+{
+    return vec3(brdfx_in[15u * i + 3u * k], brdfx_in[15u * i + 3u * k + 1u],
+                brdfx_in[15u * i + 3u * k + 2u]);
+}
 void main()
 {
-    brdfx_out = BRDF(brdfx_in_L, brdfx_in_V, brdfx_in_N, brdfx_in_X, brdfx_in_Y);
-    gl_Position = vec4(0.0);
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= brdfx_count)
+        return;
+    vec3 f = BRDF(brdfx_vec(i, 0u), brdfx_vec(i, 1u), brdfx_vec(i, 2u), brdfx_vec(i, 3u),
+                  brdfx_vec(i, 4u));
+    brdfx_out[3u * i] = f.x;
+    brdfx_out[3u * i + 1u] = f.y;
+    brdfx_out[3u * i + 2u] = f.z;
 }
 """
 
 
 def wrapper_source(bf: BrdfFile) -> tuple[str, int]:
-    """(vertex shader text, line number in it where the snippet starts)."""
-    head = _WRAPPER_HEAD + bf.uniform_declarations()
-    return head + bf.shader + _WRAPPER_TAIL, head.count("\n") + 1
-
-
-_MESA_LINE = re.compile(r"^\s*\d+:(\d+)\((\d+)\):\s*(.*)$")
-
-
-def _compile_error(bf: BrdfFile, log: str, first_line: int) -> BrdfxError:
-    """The first compiler message, located in the .brdf file where possible."""
-    for raw in log.splitlines():
-        m = _MESA_LINE.match(raw)
-        if m:
-            line, col, msg = int(m.group(1)), int(m.group(2)), m.group(3)
-            file_line = bf.file_line(line - first_line + 1)
-            return BrdfxError(f"GLSL compiler: {msg}", bf.path, file_line,
-                              col if file_line else None)
-    first = log.strip().splitlines()[0] if log.strip() else "unknown error"
-    return BrdfxError(f"GLSL compiler: {first}", bf.path)
+    """(compute shader text, line number in it where the snippet starts)."""
+    head = _FILE_HEAD + bf.uniform_declarations()
+    return head + bf.shader + _FILE_TAIL, head.count("\n") + 1
 
 
 class GLProgram:
-    """A compiled .brdf snippet with evaluate(L, V, N, X, Y, params) on the GL device."""
+    """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on the GL device."""
 
     def __init__(self, bf: BrdfFile):
         self.file = bf
-        ctx = context()
-        source, first_line = wrapper_source(bf)
-        try:
-            self.program = ctx.program(vertex_shader=source, varyings=["brdfx_out"])
-        except Exception as exc:
-            raise _compile_error(bf, str(exc), first_line) from None
-        self.source = source
+        self.source, first_line = wrapper_source(bf)
+        self.shader = compute_shader(context(), self.source, "BRDF", bf, first_line)
 
     @property
     def parameters(self):
         return self.file.parameters
 
-    def set_params(self, params: dict | None = None) -> None:
+    def uniforms(self, params: dict | None = None) -> dict:
         params = dict(params or {})
+        out = {}
         for p in self.file.parameters:
             value = params.pop(p.name, p.default)
-            if p.name not in self.program:
-                continue  # declared but unused: the compiler removed the uniform
-            if p.kind == "bool":
-                self.program[p.name].value = bool(value)
-            elif p.kind == "color":
-                self.program[p.name].value = tuple(float(v) for v in value)
-            else:
-                self.program[p.name].value = float(value)
+            out[p.name] = (bool(value) if p.kind == "bool" else
+                           tuple(float(v) for v in value) if p.kind == "color"
+                           else float(value))
         if params:
             raise BrdfxError(f"unknown parameter(s): {', '.join(sorted(params))}",
                              self.file.path)
+        return out
 
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32"):
         """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
         if precision != "float32":
             raise BrdfxError(f"the GL backend computes in float32 only, not {precision}")
-        ctx = context()
         arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float32)
                                        for a in (L, V, N, X, Y)))
         shape = arrays[0].shape[:-1]
         count = int(np.prod(shape)) if shape else 1
-        self.set_params(params)
         data = np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
-        vbo = ctx.buffer(np.ascontiguousarray(data, dtype=np.float32).tobytes())
-        out = ctx.buffer(reserve=count * 12)
-        names = [f"brdfx_in_{k}" for k in "LVNXY"]
-        present = [n for n in names if n in self.program]
-        fmt = " ".join("3f" if n in present else "12x" for n in names)
-        # a snippet that reads none of L, V, N, X, Y has no active inputs, and moderngl
-        # refuses a buffer binding without attributes: bind nothing then
-        vao = ctx.vertex_array(self.program, [(vbo, fmt, *present)] if present else [])
-        try:
-            vao.transform(out, vertices=count)
-            result = np.frombuffer(out.read(), dtype=np.float32).reshape(*shape, 3)
-        finally:
-            vao.release()
-            vbo.release()
-            out.release()
-        return result.copy()
+        out = run(context(), self.shader, count, [data], 3, self.uniforms(params))
+        return out.reshape(*shape, 3)
 
 
 def compile_file(path_or_file) -> GLProgram:
@@ -165,41 +242,44 @@ def gl_required() -> bool:
     return os.environ.get("BRDFX_REQUIRE_GL", "") not in ("", "0")
 
 
-@functools.lru_cache(maxsize=64)
-def _lobe_program(method_name: str, delivery):
+# ---------------------------------------------------------------- a lobe alone
+
+_LOBE = f"""#version 430
+layout(local_size_x = {LOCAL_SIZE}) in;
+layout(std430, binding = 0) readonly buffer BrdfxIn {{ float brdfx_cn[]; }};
+layout(std430, binding = 1) writeonly buffer BrdfxOut {{ float brdfx_f[]; }};
+uniform uint brdfx_count;
+%(lobe)s
+void main()
+{{
+    uint i = gl_GlobalInvocationID.x;
+    if (i < brdfx_count)
+        brdfx_f[i] = %(call)s(brdfx_cn[2u * i], brdfx_cn[2u * i + 1u]);
+}}
+"""
+
+_LOBES: dict[tuple, object] = {}
+
+
+def lobe_run(ctx, glsl: str, function_name: str, c, n) -> np.ndarray:
+    """f(c, n) of a lobe's GLSL (`float function_name(float c, float n)` and its
+    helpers) on ctx, c and n rounded to float32; float32 values shaped like c."""
+    key = (id(ctx), glsl, function_name)
+    if key not in _LOBES:
+        _LOBES[key] = compute_shader(ctx, _LOBE % {"lobe": glsl, "call": function_name},
+                                     function_name)
+    c32 = np.asarray(c, dtype=np.float32).ravel()
+    n32 = np.broadcast_to(np.asarray(n, dtype=np.float32), np.shape(c)).ravel()
+    if c32.size == 0:
+        return np.zeros(np.shape(c), dtype=np.float32)
+    out = run(ctx, _LOBES[key], c32.size, [np.stack([c32, n32], axis=1)])
+    return out.reshape(np.shape(c))
+
+
+def lobe_values(method_name: str, delivery, c, n) -> np.ndarray:
+    """The registry's GLSL lobe function (as exported) run on the shared context."""
     from .. import lobes
     m = lobes.get(method_name)
     g = m.glsl(m, delivery)
-    source = ("#version 410\nuniform float brdfx_n;\n"
-              + "".join(text for _, text in g.blocks) + g.function
-              + "in float brdfx_c;\nout float brdfx_out;\nvoid main()\n{\n"
-              f"    brdfx_out = {m.function_name}(brdfx_c, brdfx_n);\n"
-              "    gl_Position = vec4(0.0);\n}\n")
-    try:
-        return context().program(vertex_shader=source, varyings=["brdfx_out"])
-    except Exception as exc:
-        raise RuntimeError(f"registry GLSL for {method_name} does not compile: {exc}") from None
-
-
-def lobe_values(method_name: str, delivery, c, n: float) -> np.ndarray:
-    """The registry's GLSL lobe function, compiled and run on the GL device.
-
-    c is rounded to float32 first (what the shader receives); returns float32 values,
-    so errors can be taken against the float64 reference at the very same c.
-    """
-    ctx = context()
-    prog = _lobe_program(method_name, delivery)
-    c32 = np.ascontiguousarray(np.asarray(c, dtype=np.float32).ravel())
-    if "brdfx_n" in prog:
-        prog["brdfx_n"].value = float(n)
-    vbo = ctx.buffer(c32.tobytes())
-    out = ctx.buffer(reserve=max(c32.size, 1) * 4)
-    vao = ctx.vertex_array(prog, [(vbo, "f", "brdfx_c")])
-    try:
-        vao.transform(out, vertices=c32.size)
-        values = np.frombuffer(out.read(), dtype=np.float32)[:c32.size].copy()
-    finally:
-        vao.release()
-        vbo.release()
-        out.release()
-    return values.reshape(np.shape(c))
+    return lobe_run(context(), "".join(text for _, text in g.blocks) + g.function,
+                    m.function_name, c, n)

@@ -9,11 +9,23 @@ over n in the range (integers, their midpoints, a log grid above 256, the ends; 
 every target relative to pow there, in one entry shape {"vs_pow", "tie", "timed", ...}:
 timed on the GL device (lobe level, baseline subtracted, the same run for all) or
 counted (bench/counted.py). `choose()` keeps those whose error is within the tolerance
-and picks the cheapest on its worst target; `select`, `export --auto`, the bench's
-recommendation and `fit` all decide with it.
+and picks the cheapest on its worst target; `select()` is the whole request as one
+library call (candidates, errors, costs, choice) -> Selection, what `brdfx select`,
+`export --auto`, `fit` and the demo use; the bench's recommendation decides with
+`choose()` on the bench's own numbers.
+
+Pruned before paying: cost is measured only for candidates whose error is within the
+tolerance (only they can win). One cost for one code: on a timed target, candidates
+whose float32 outputs on Mesa are bit-identical over the whole error grid (the same
+code after Mesa's lowering, e.g. exp2_log2 and blinn_phong on llvmpipe) are timed once,
+as the first of them in ORDER. Ties (within the resolution of the cheapest: the timing
+spread, or one modelled cycle) go to the smaller error, then to the simpler method:
+the registry's order (`lobes.METHODS`, blinn_phong first among pow's spellings, fitted
+members after), then the order of the deliveries (literal, table, closed form).
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -21,8 +33,10 @@ import numpy as np
 
 from .. import lobes
 from ..analysis import accuracy
+from ..backends import gl
 from ..brdf import export
 from ..errors import BrdfxError
+from . import targets as targets_mod
 from .variants import Variant, modes_of
 
 DEFAULT_TOLERANCE = 0.5 / 255.0
@@ -131,14 +145,16 @@ def candidate_variants(lo: float, hi: float, fitted: bool = True) -> list[Candid
 
 def _drop_duplicates(cands: list[Candidate]) -> list[Candidate]:
     """A candidate whose GLSL is that of an earlier one (e.g. Phong's pow is Blinn's;
-    they differ in the lobe argument, which export --argument sets) is not measured."""
+    they differ in the lobe argument, which export --argument sets) is not measured;
+    one whose GLSL cannot be printed for its delivery is dropped with the reason."""
     seen: dict[str, str] = {}
     for c in cands:
         if c.variant is None:
             continue
         try:
             key = c.variant.glsl().replace(c.variant.function_name, "LOBE")
-        except (ValueError, KeyError):
+        except (ValueError, KeyError) as exc:   # a delivery the member cannot print
+            c.variant, c.reason = None, f"dropped: no GLSL for this delivery ({exc})"
             continue
         if key in seen:
             c.variant, c.reason = None, f"dropped: same GLSL as {seen[key]}"
@@ -153,10 +169,12 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
     A candidate is kept when its measured error is within the tolerance and its cost
     was measured; the winner is the kept one whose cost on its worst target is least,
     where candidates within the resolution of the cheapest (per target: the timing
-    spread, or one modelled cycle) tie and the smaller error wins. None when no
-    candidate meets the tolerance."""
+    spread, or one modelled cycle) tie: the smaller error wins, then the earlier in
+    the list (candidate_variants lists the registry's order, the simpler first). None
+    when no candidate meets the tolerance."""
     check_tolerance(tolerance)
     kept = []
+    order = {id(c): i for i, c in enumerate(candidates)}
     for c in candidates:
         if c.variant is None and c.reason:
             c.kept = False
@@ -168,6 +186,8 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
             on = f" ({c.extra['error_on']})" if "error_on" in c.extra else ""
             c.kept, c.reason = False, (f"dropped: error {c.max_error:.3g}{on}{at} > "
                                        f"tolerance {tolerance:.3g}")
+            if not c.costs:
+                c.reason += " (not costed)"
         elif not c.costs or not math.isfinite(c.worst[0]):
             c.kept, c.reason = False, "dropped: cost not measured"
         else:
@@ -175,37 +195,41 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
             kept.append(c)
     if not kept:
         return None
-    cheapest = min(kept, key=lambda c: (c.worst[0], c.max_error))
+    rank = lambda c: (c.max_error, order[id(c)])     # the stated order of ties
+    cheapest = min(kept, key=lambda c: (c.worst[0],) + rank(c))
     low, target = cheapest.worst
     tie = cheapest.costs[target]["tie"]
     tied = [c for c in kept if c.worst[0] <= low + tie]
-    best = min(tied, key=lambda c: (c.max_error, c.worst[0]))
+    best = min(tied, key=rank)
     for c in kept:
         ratio, where = c.worst
         if c is best:
             c.reason += f"; selected: {ratio:.2f} x pow on its worst target, {where}"
             if len(tied) > 1:
-                c.reason += " (a tie within the resolution, won by the smaller error)"
+                c.reason += (" (a tie within the resolution, won by the smaller error, "
+                             "then the simpler method)")
         else:
             c.reason += f"; {ratio:.2f} x pow on {where}"
             if c in tied:
-                c.reason += f" (a tie with {best.label}, which is more accurate)"
+                why = ("more accurate" if best.max_error < c.max_error
+                       else "as accurate and simpler")
+                c.reason += f" (a tie with {best.label}, which is {why})"
     return best
 
 
-def measure(candidates: list[Candidate], ctx, *, lo: float, hi: float, metric: str,
-            targets=("llvmpipe",), quick: bool = False, repeats: int = 5,
-            progress=None, evaluator: bool = False, whole_files: bool = False,
-            regime: str = "trans") -> None:
-    """Fill the errors (`measure_errors`) and the costs on every target
-    (`measure_costs`) of the live candidates."""
-    measure_errors(candidates, ctx, lo=lo, hi=hi, metric=metric, quick=quick,
-                   evaluator=evaluator, progress=progress)
-    measure_costs(candidates, ctx, targets, quick=quick, repeats=repeats,
-                  whole_files=whole_files, regime=regime, progress=progress)
-
-
 EVALUATOR_NS = 12    # the GLSL evaluator is slow: it checks up to this many n of the grid
+
+
+class _Fingerprint:
+    """An evaluator that also hashes every output it returns (float32 bits)."""
+
+    def __init__(self, evaluate):
+        self.evaluate, self.hash = evaluate, hashlib.sha256()
+
+    def __call__(self, v, c, n, precision):
+        f = np.asarray(self.evaluate(v, c, n, precision), dtype=np.float32)
+        self.hash.update(f.tobytes())
+        return f
 
 
 def _worst_error(evaluate, v: Variant, ns, metric: str, quick: bool):
@@ -224,20 +248,23 @@ def measure_errors(candidates: list[Candidate], ctx, *, lo: float, hi: float,
     """Fill max_error and worst_n: float32 as compiled in ctx (Mesa), the worst over n
     in the range; with evaluator, also through the project's GLSL evaluator
     (accuracy.NumpyLobe) on up to EVALUATOR_NS of those n, the larger error counting
-    (extra keeps both, and "error_on" which one it was)."""
+    (extra keeps both, and "error_on" which one it was). extra["output_hash"]: a hash
+    of the float32 outputs on Mesa over the whole grid (one code, one cost)."""
     live = [c for c in candidates if c.variant is not None]
     if not live:
         return
     ns = accuracy.n_grid(lo, hi, quick=quick, fractional=True)
-    judges = [("Mesa", accuracy.GLLobe(ctx), ns)]
-    if evaluator:
-        pick = np.linspace(0, ns.size - 1, min(ns.size, EVALUATOR_NS)).astype(int)
-        judges.append(("evaluator", accuracy.NumpyLobe(), ns[np.unique(pick)]))
+    mesa = accuracy.GLLobe(ctx)
+    pick = np.unique(np.linspace(0, ns.size - 1, min(ns.size, EVALUATOR_NS)).astype(int))
     for i, c in enumerate(live):
-        found = {name: _worst_error(ev, c.variant, grid, metric, quick)
-                 for name, ev, grid in judges}
+        seen = _Fingerprint(mesa)
+        found = {"Mesa": _worst_error(seen, c.variant, ns, metric, quick)}
+        if evaluator:
+            found["evaluator"] = _worst_error(accuracy.NumpyLobe(), c.variant, ns[pick],
+                                              metric, quick)
         on = max(found, key=lambda name: found[name][0])     # equal: Mesa's
         c.max_error, c.worst_n = found[on]
+        c.extra["output_hash"] = seen.hash.hexdigest()
         if evaluator:
             c.extra.update(error_gl=found["Mesa"][0],
                            error_evaluator=found["evaluator"][0], error_on=on)
@@ -245,47 +272,153 @@ def measure_errors(candidates: list[Candidate], ctx, *, lo: float, hi: float,
             progress(f"errors {i + 1}/{len(live)}: {c.label}")
 
 
+def _timings(target: str, variants: list[Variant], ctx, quick: bool, repeats: int,
+             progress):
+    from . import timing
+    if target == "numpy":
+        return timing.time_numpy(variants, repeats=repeats, progress=progress)
+    dev = ctx if ctx is not None and gl.kind_of(ctx) == target else gl.device(target)
+    return timing.time_lobes(dev, variants, repeats=repeats,
+                             target_ms=8.0 if quick else 15.0, progress=progress)[0]
+
+
 def measure_costs(candidates: list[Candidate], ctx, targets, *, quick: bool = False,
-                  repeats: int = 5, whole_files: bool = False, regime: str = "trans",
-                  progress=None) -> None:
-    """Fill the costs of the live candidates on every target: timed on ctx for
-    "llvmpipe"/"gpu" (the lobe alone), counted (bench/counted.py, in the regime) for
-    opcount (the lobe alone) and the GPU compiler targets: the lobe alone, or with
-    whole_files each candidate's whole exported file."""
-    from . import counted, timing
+                  repeats: int = 5, whole_files: bool = False,
+                  regime: str = targets_mod.REGIME_DEFAULT, progress=None) -> None:
+    """Fill the costs of the live candidates on every target: timed (bench/timing.py,
+    on ctx when it is the target's device) for llvmpipe, gpu and numpy (the lobe
+    alone), counted (bench/counted.py, in the regime) for opcount (the lobe alone) and
+    the GPU compiler targets: the lobe alone, or with whole_files each candidate's whole
+    exported file. On a timed target candidates of the same output hash
+    (measure_errors) share the cost of the first of them."""
+    from . import counted
     live = [c for c in candidates if c.variant is not None]
     if not live:
         return
-    variants = [c.variant for c in live]
+    stage = getattr(progress, "stage", progress)
+    first: dict[str, Candidate] = {}
+    for c in live:
+        first.setdefault(c.extra.get("output_hash") or c.label, c)
     for target in targets:
-        if target in timing.TARGETS:
-            timings, _ = timing.time_lobes(ctx, variants, repeats=repeats,
-                                          target_ms=8.0 if quick else 15.0,
-                                          progress=progress)
+        if targets_mod.is_timed(target):
+            reps = list(first.values())
+            if stage:
+                stage(f"timing {len(reps)} of {len(live)} candidates on {target} "
+                      f"({repeats} rounds)")
+            timings = _timings(target, [c.variant for c in reps], ctx, quick, repeats,
+                               progress)
+            pow_ns = timings["_pow"].cost_ns
             for c in live:
-                t = timings[c.variant.id]
+                rep = first[c.extra.get("output_hash") or c.label]
+                t = timings[rep.variant.id]
+                c.costs[target] = t.cost_entry(pow_ns)
+                if rep is not c:
+                    c.costs[target]["same_code_as"] = rep.label
                 c.cost_ns, c.cost_vs_pow = t.cost_ns, t.cost_vs_pow
                 c.extra["spread_ns"] = t.spread_ns
-                c.costs[target] = t.cost_entry(timings["_pow"].cost_ns)
             continue
         files = whole_files and target != counted.OPCOUNT
-        if progress:
-            progress(f"counting {len(live)} {'files' if files else 'lobes'} on {target}")
+        if stage:
+            stage(f"counting {len(live)} {'files' if files else 'lobes'} on {target}")
+        variants = [c.variant for c in live]
         got = (counted.file_costs(variants, target, regime) if files
                else counted.lobe_costs(variants, target, regime))
         for c in live:
             c.costs[target] = {**got[c.variant.id], "timed": False}
 
 
-def cost_kind(target: str, whole_files: bool = False) -> str:
-    """How a target's cost figure was obtained, in words (timed or counted, and of what)."""
-    from . import counted, timing
-    if target in timing.TARGETS:
-        return "timed, the lobe alone"
-    if target == counted.OPCOUNT:
-        return "counted by the project's static op count, the lobe alone"
-    scope = "the whole exported file" if whole_files else "the lobe alone"
-    return f"counted from the compiler (modelled cycles), {scope}"
+@dataclass
+class Selection:
+    """The answer of one selection request (`select`)."""
+    winner: Candidate | None
+    candidates: list[Candidate]
+    targets: targets_mod.Targets
+    lo: float
+    hi: float
+    tolerance: float
+    metric: str
+    regime: str
+    errors_on: str                       # the GL renderer that ran the float32 GLSL
+    whole_files: bool = False
+
+    @property
+    def costs(self) -> dict:
+        """The winner's cost entry per target ({} without a winner)."""
+        return self.winner.costs if self.winner else {}
+
+    @property
+    def decided_by(self) -> str | None:
+        """The target on which the winner is dearest: the one that decided."""
+        return self.winner.worst[1] if self.winner else None
+
+    def failure(self) -> str | None:
+        """Why nothing was selected, in words (None when a winner exists)."""
+        if self.winner is not None:
+            return None
+        return impossible_message(self.candidates, self.metric, self.tolerance,
+                                  self.lo, self.hi)
+
+    def table(self) -> str:
+        return format_candidates(self.candidates, self.metric, self.tolerance,
+                                 self.winner, self.targets.names)
+
+    def as_json(self) -> dict:
+        w = self.winner
+        return {"method": w.variant.method if w else None,
+                "variant": w.variant.id if w else None,
+                "delivery": w.variant.describe() if w else None,
+                "max_error": w.max_error if w else None,
+                "targets": list(self.targets.names), "decided_by": self.decided_by,
+                "cost_vs_pow": w.worst[0] if w else None, "costs": self.costs or None,
+                "cost_kinds": {t: targets_mod.kind(t, self.whole_files)
+                               for t in self.targets},
+                "regime": self.regime, "tolerance": self.tolerance, "metric": self.metric,
+                "precision": "float32", "n_range": [self.lo, self.hi],
+                "errors_measured_on": self.errors_on,
+                "candidates": [c.as_json() for c in self.candidates],
+                "error": self.failure()}
+
+
+def select(lo: float, hi: float, *, targets: targets_mod.Targets | None = None,
+           tolerance: float = DEFAULT_TOLERANCE, relative: bool = False,
+           zone: str = "lobe", regime: str = targets_mod.REGIME_DEFAULT,
+           quick: bool = False, repeats: int = 5, fitted: bool = True,
+           evaluator: bool = False, whole_files: bool = False,
+           progress=None) -> Selection:
+    """The cheapest lobe for n in [lo, hi] whose float32 error stays within tolerance.
+
+    Candidates: candidate_variants(lo, hi, fitted). Errors: float32 as compiled on
+    Mesa (on the GPU device when "gpu" is a target), with evaluator also through the
+    NumPy GLSL evaluator. Costs: only for the candidates within the tolerance, on
+    every target (targets.parse's default when None; counted in the regime; with
+    whole_files the whole exported file on GPU compiler targets). The rule: choose()."""
+    check_range(lo, hi)
+    check_tolerance(tolerance)
+    metric = metric_name(relative, zone)
+    targets_mod.check_regime(regime)
+    targets = targets if targets is not None else targets_mod.parse(None)
+    stage = getattr(progress, "stage", progress)
+    if stage:
+        stage(f"building the candidates for n = {lo:g} .. {hi:g}"
+              + (" (fitted members: minimax fits)" if fitted else ""))
+    ctx = gl.device("gpu" if "gpu" in targets.names else "llvmpipe")
+    cands = candidate_variants(lo, hi, fitted=fitted)
+    live = [c for c in cands if c.variant is not None]
+    if stage:
+        stage(f"errors of {len(live)} candidates in float32 on {gl.renderer(ctx)}"
+              + (" and in the GLSL evaluator" if evaluator else ""))
+    measure_errors(cands, ctx, lo=lo, hi=hi, metric=metric, quick=quick,
+                   evaluator=evaluator, progress=progress)
+    can_win = [c for c in live if c.max_error is not None and c.max_error <= tolerance]
+    if stage:
+        stage(f"costing {len(can_win)} of {len(live)} candidates (the others fail the "
+              f"tolerance) on {len(targets)} target{'s' * (len(targets) != 1)}: "
+              f"{', '.join(targets)}")
+    measure_costs(can_win, ctx, targets.names, quick=quick, repeats=repeats,
+                  whole_files=whole_files, regime=regime, progress=progress)
+    winner = choose(cands, tolerance)
+    return Selection(winner, cands, targets, lo, hi, tolerance, metric, regime,
+                     gl.renderer(ctx), whole_files)
 
 
 def export_delivery(v: Variant, lo: float, hi: float) -> lobes.Delivery:

@@ -34,24 +34,6 @@ _ISA_CYCLES = {"trans": "bound", "issue": "issue"}
 _SFU_KINDS = ("transcendental", "div_rcp", "sqrt_rsqrt")
 
 
-def resolve_targets(asked) -> list[str]:
-    """The GPU targets of --target values ('all': every available one); none asked:
-    every available one. An asked target that cannot be counted here is an error."""
-    names = list(asked or ())
-    for t in names:
-        if t != "all":
-            isa.check_target(t)
-    if names and "all" not in names:
-        return names
-    avail = isa.available_targets()
-    return [t for t in isa.TARGETS if avail[t] is None]
-
-
-def check_target(target: str) -> None:
-    if target != OPCOUNT:
-        isa.check_target(target)
-
-
 def check_regime(regime: str) -> None:
     if regime not in REGIMES:
         raise BrdfxError(f"unknown regime {regime!r} (choose from {', '.join(REGIMES)})")

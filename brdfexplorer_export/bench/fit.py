@@ -1,46 +1,16 @@
-"""`brdfx fit`: the cheapest lobe a scene needs on its target, fitted families included.
+"""`brdfx fit`'s own piece: the tolerance a display can show.
 
-For a fixed n or an n range, the candidates are every registry method and every
-fitted family member of `lobes.FITTED_CANDIDATES`, each in every delivery that serves
-the request (`choose.candidate_variants`). Each is verified in float32 twice: compiled
-by Mesa and through the project's GLSL evaluator, the larger of the two errors
-counting; each is costed on the target (`choose.measure_costs`: llvmpipe timed,
-opcount counted for the lobe alone, GPU compiler targets counted for the whole
-exported file, bench/counted.py). `choose.choose` picks the winner, the same rule as
-`brdfx select`.
+The fit itself is `choose.select(..., evaluator=True, whole_files=True)`: every
+registry method and fitted family member of `lobes.FITTED_CANDIDATES` in every
+delivery that serves the request, verified in float32 on Mesa and through the
+project's GLSL evaluator (the larger error counting), costed on the targets (GPU
+compiler targets: the whole exported file), chosen by the rule of `brdfx select`.
 """
 from __future__ import annotations
 
 import math
 
-from ..backends import isa
 from ..errors import BrdfxError
-from . import choose, counted
-
-TIMED = ("llvmpipe",)
-
-
-def check_target(target: str) -> None:
-    """llvmpipe (timed), opcount or a GPU compiler target available here."""
-    if target not in TIMED + (counted.OPCOUNT,) + isa.TARGETS:
-        raise BrdfxError(f"unknown target {target!r} for fit (llvmpipe: timed; "
-                         f"opcount: counted; GPU compilers: {', '.join(isa.TARGETS)})")
-    if target not in TIMED:
-        counted.check_target(target)
-
-
-def run(target: str, lo: float, hi: float, *, tolerance: float, zone: str = "lobe",
-        regime: str = "issue", ctx=None, quick: bool = False, progress=None):
-    """(candidates, winner or None, metric) of one fit request."""
-    metric = choose.metric_name(False, zone)
-    check_target(target)
-    counted.check_regime(regime)
-    choose.check_tolerance(tolerance)
-    cands = choose.candidate_variants(lo, hi)
-    choose.measure(cands, ctx, lo=lo, hi=hi, metric=metric, targets=(target,),
-                   quick=quick, progress=progress, evaluator=True, whole_files=True,
-                   regime=regime)
-    return cands, choose.choose(cands, tolerance), metric
 
 
 def display_tolerance(exposure: float, gamma: float, bits: int = 8) -> float:

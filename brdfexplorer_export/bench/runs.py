@@ -13,12 +13,12 @@ import numpy as np
 
 from .. import lobes, outputs
 from ..analysis import accuracy, stability
-from ..backends import open_brdf
+from ..backends import gl, open_brdf
 from ..brdf import export
 from ..errors import BrdfxError
 from ..glsl.opcount import op_counts
 from ..lobes import closed_forms
-from . import counted, timing, variants
+from . import counted, targets, timing, variants
 
 
 # literal variants: coefficients baked anew at each n of the common score set and of
@@ -45,10 +45,7 @@ def literal_errors(v: variants.Variant, evaluate, f64, ns, quick) -> list[dict]:
     for n in ns:
         lv = variants.with_literal(v, n)
         rows += accuracy.sweep(evaluate, lv, [n], "float32", quick=quick)
-        try:
-            rows += accuracy.sweep(f64, lv, [n], "float64", quick=quick)
-        except ValueError:
-            pass
+        rows += accuracy.sweep(f64, lv, [n], "float64", quick=quick)
     return rows
 
 
@@ -71,7 +68,7 @@ def preflight(vs: list[variants.Variant], target: str) -> dict[str, str]:
     """{variant id: why} for the variants whose GLSL cannot be emitted or compiled:
     they are reported and left out instead of stopping the whole timing."""
     failed = {}
-    ctx = timing.device_context(target) if target != "numpy" else None
+    ctx = gl.device(target) if target != "numpy" else None
     for v in vs:
         try:
             src = v.glsl()
@@ -85,10 +82,11 @@ def preflight(vs: list[variants.Variant], target: str) -> dict[str, str]:
 
 
 def run_measurements(target: str = "llvmpipe", *, gpu_targets=(), quick: bool = False,
-                     repeats: int | None = None, progress=None) -> dict:
+                     repeats: int | None = None, regime: str = targets.REGIME_DEFAULT,
+                     progress=None) -> dict:
     """Everything `brdfx bench` reports, as one JSON-ready dict: cost timed on
     `target` (llvmpipe, gpu or numpy) and counted on each of `gpu_targets` (GPU
-    compiler targets), errors, stability."""
+    compiler targets or opcount, in the regime), errors, stability."""
     progress = progress or (lambda msg: None)
     stage = getattr(progress, "stage", progress)
     repeats = repeats or (5 if quick else 9)
@@ -105,8 +103,8 @@ def run_measurements(target: str = "llvmpipe", *, gpu_targets=(), quick: bool = 
     run = _timed(target, allv, prim, quick, repeats, progress)
     counted_costs = {}
     for t in gpu_targets:
-        stage(f"counting {len(allv)} lobe variants on {t} (GPU compiler)")
-        counted_costs[t] = counted.lobe_costs(allv, t)
+        stage(f"counting {len(allv)} lobe variants on {t} ({targets.compiler(t)})")
+        counted_costs[t] = counted.lobe_costs(allv, t, regime)
     ns = accuracy.n_grid(1.0, variants.FULL_RANGE[1], quick=quick)
     stage(f"errors over {len(ns)} n (1 .. 1e4) in float32 ({run['f32'].name}) and "
           f"float64 ({run['f64'].name})")
@@ -128,6 +126,7 @@ def run_measurements(target: str = "llvmpipe", *, gpu_targets=(), quick: bool = 
         "target": target, "targets": [target] + list(gpu_targets),
         "renderer": run["renderer"], "quick": quick,
         "method": {"doc": timing.__doc__.strip(), "counted_doc": counted.__doc__.strip(),
+                   "regime": regime,
                    "repeats": repeats, "inner": run["inner"],
                    "clock": timing.default_clock(ctx) if ctx is not None else "cpu",
                    "groups": 128, "local_size": timing.LOCAL_SIZE,
@@ -155,8 +154,8 @@ def _timed(target, allv, prim, quick, repeats, progress) -> dict:
                 "f32": accuracy.NumpyLobe(), "f64": accuracy.NumpyLobe(),
                 "lobe_t": timing.time_numpy(allv, repeats=repeats, progress=progress),
                 "lobe_iters": None, "file_t": {}, "file_iters": None, "inner": 1}
-    ctx = timing.device_context(target)
-    renderer = timing.renderer_of(ctx)
+    ctx = gl.device(target)
+    renderer = gl.renderer(ctx)
     stage(f"{renderer}: timing {len(allv)} lobe variants side by side ({repeats} rounds)")
     inner = 3 if quick else 5
     lobe_t, lobe_iters = timing.time_lobes(ctx, allv, repeats=repeats,

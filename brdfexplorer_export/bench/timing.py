@@ -39,13 +39,10 @@ import numpy as np
 from ..brdf import export
 from ..backends import gl
 from ..brdf.file import BrdfFile
-from ..errors import BrdfxError
 from .variants import Variant
 
-TARGETS = ("llvmpipe", "gpu", "numpy")   # where `brdfx bench --target` times
-SOFTWARE = ("llvmpipe", "softpipe", "swrast", "lavapipe")
-
-LOCAL_SIZE = 64
+LOCAL_SIZE = gl.LOCAL_SIZE
+POW = Variant("blinn_phong")   # the reference: every cost is relative to it, same rounds
 
 _LOBE_HARNESS = """#version 430
 layout(local_size_x = %(local)d) in;
@@ -73,7 +70,6 @@ void main()
 """
 
 EMPTY_LOBE = "float brdfx_empty(float c, float n)\n{\n    return c;\n}\n"
-POW_LOBE = "float brdfx_pow(float c, float n)\n{\n    return pow(c, n);\n}\n"
 
 _FILE_HARNESS_TAIL = """
 void main()
@@ -107,60 +103,6 @@ void main()
 EMPTY_BRDF = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n    return L + V;\n}\n"
 
 
-# ---------------------------------------------------------------- the GL device
-
-def is_software(renderer: str) -> bool:
-    return any(s in renderer.lower() for s in SOFTWARE)
-
-
-def device_context(backend: str = "llvmpipe"):
-    """A GL 4.3+ context of the asked kind: llvmpipe (software) or a GPU.
-
-    The package's shared context (gl.context()) is used when it is of that kind;
-    otherwise the EGL devices are tried in turn. BrdfxError when none fits.
-    """
-    if backend not in ("llvmpipe", "gpu"):
-        raise BrdfxError(f"no GL device for backend {backend!r}")
-    want_software = backend == "llvmpipe"
-    try:
-        ctx = gl.context()
-    except gl.GLUnavailable as exc:
-        raise BrdfxError(f"backend {backend}: {exc}") from None
-    if is_software(ctx.info["GL_RENDERER"]) == want_software and ctx.version_code >= 430:
-        return ctx
-    found = _other_device(want_software)
-    if found is None:
-        raise BrdfxError(f"backend {backend}: no such EGL device here (the default "
-                         f"context is {ctx.info['GL_RENDERER']})")
-    return found
-
-
-_OTHER: dict[bool, object] = {}
-
-
-def _other_device(want_software: bool):
-    if want_software in _OTHER:
-        return _OTHER[want_software]
-    import moderngl
-    result = None
-    for index in range(8):
-        try:
-            ctx = moderngl.create_standalone_context(backend="egl", require=430,
-                                                     device_index=index)
-        except Exception:
-            continue
-        if is_software(ctx.info["GL_RENDERER"]) == want_software:
-            result = ctx
-            break
-        ctx.release()
-    _OTHER[want_software] = result
-    return result
-
-
-def renderer_of(ctx) -> str:
-    return f"{ctx.info['GL_RENDERER']} / {ctx.info['GL_VERSION']}"
-
-
 # ---------------------------------------------------------------- programs
 
 @dataclass
@@ -176,19 +118,9 @@ def lobe_source(lobe_glsl: str, function_name: str) -> str:
     return _LOBE_HARNESS % {"local": LOCAL_SIZE, "lobe": lobe_glsl, "call": function_name}
 
 
-def _compile(ctx, source: str, what: str):
-    try:
-        return ctx.compute_shader(source)
-    except Exception as exc:
-        lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
-        errs = [ln for ln in lines if "error" in ln.lower()] or lines[:3]
-        raise BrdfxError(f"GLSL compiler ({what}): "
-                         f"{' '.join(errs[:2]) if errs else 'unknown error'}") from None
-
-
 def lobe_program(ctx, key: str, lobe_glsl: str, function_name: str,
                  n_range=(1.0, 1000.0)) -> Program:
-    return Program(key, _compile(ctx, lobe_source(lobe_glsl, function_name), key),
+    return Program(key, gl.compute_shader(ctx, lobe_source(lobe_glsl, function_name), key),
                    tuple(map(float, n_range)))
 
 
@@ -220,7 +152,7 @@ def file_program(ctx, key: str, bf: BrdfFile, n_range=None, params=None) -> Prog
         v = values.get(p.name, p.default)
         uniforms[p.name] = (bool(v) if p.kind == "bool" else
                             tuple(float(x) for x in v) if p.kind == "color" else float(v))
-    return Program(key, _compile(ctx, source, key), tuple(map(float, n_range)), uniforms)
+    return Program(key, gl.compute_shader(ctx, source, key), tuple(map(float, n_range)), uniforms)
 
 
 def empty_file() -> BrdfFile:
@@ -253,7 +185,7 @@ def default_clock(ctx) -> str:
     """CPU time of this process for a software renderer (its threads do the work, and
     CPU time does not count the time other programs take the cores), wall time with
     glFinish for a GPU."""
-    return "cpu" if is_software(ctx.info["GL_RENDERER"]) else "wall"
+    return "cpu" if gl.is_software(ctx.info["GL_RENDERER"]) else "wall"
 
 
 def _now(clock: str) -> float:
@@ -265,16 +197,9 @@ def _now(clock: str) -> float:
 def _dispatch(ctx, prog: Program, buf, groups: int, iters: int, seed: float,
               inner: int = 1, clock: str = "wall") -> float:
     sh = prog.shader
-    for name, value in prog.uniforms.items():
-        if name in sh:
-            sh[name].value = value
-    sh["brdfx_seed"].value = seed
-    sh["brdfx_iters"].value = iters
     lo, hi = prog.n_range
-    if "brdfx_n_lo" in sh:
-        sh["brdfx_n_lo"].value = lo
-    if "brdfx_n_span" in sh:
-        sh["brdfx_n_span"].value = hi - lo
+    gl.set_uniforms(sh, {**prog.uniforms, "brdfx_seed": seed, "brdfx_iters": iters,
+                         "brdfx_n_lo": lo, "brdfx_n_span": hi - lo})
     buf.bind_to_storage_buffer(0)
     ctx.finish()
     best = float("inf")
@@ -363,51 +288,40 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
 def time_lobes(ctx, variants: list[Variant], *, extra: dict[str, tuple[str, str]] | None = None,
                repeats: int = 7, target_ms: float = 15.0, groups: int = 128,
                inner: int = 3, progress=None) -> tuple[dict[str, Timing], int]:
-    """Lobe-level cost of each variant (and of `extra` {key: (glsl, function)})."""
+    """Lobe-level cost of each variant (and of `extra` {key: (glsl, function)}), pow
+    being POW's own program (blinn_phong: 1.00 x pow), also under the key "_pow"."""
     empty = lobe_program(ctx, "_empty", EMPTY_LOBE, "brdfx_empty")
-    pow_prog = lobe_program(ctx, "_pow", POW_LOBE, "brdfx_pow")
+    pow_prog = lobe_program(ctx, POW.id, POW.glsl(), POW.function_name,
+                            POW.cost_n_range())
     progs = [lobe_program(ctx, v.id, v.glsl(), v.function_name, v.cost_n_range())
-             for v in variants]
+             for v in variants if v.id != POW.id]
     for key, (src, fn) in (extra or {}).items():
         progs.append(lobe_program(ctx, key, src, fn))
     res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
                         target_ms=target_ms, inner=inner, progress=progress)
     iters = res.pop("_iters")
     res.pop("_clock", None)
+    res["_pow"] = res[POW.id]
     return res, iters
 
 
 def time_files(ctx, variants: list[Variant], *, repeats: int = 7, target_ms: float = 15.0,
                groups: int = 128, inner: int = 3, progress=None) -> tuple[dict[str, Timing], int]:
-    """Whole-file cost: each variant's exported .brdf, BRDF() over hemisphere samples.
-
-    The reference is BRDF Explorer's own model, pow in the same exported shading code
-    (the first registry method with baseline=True, else a pow-only file)."""
+    """Whole-file cost: each variant's exported .brdf, BRDF() over hemisphere samples,
+    relative to POW's exported file (BRDF Explorer's own model) timed in the same
+    rounds, also under the key "_pow"."""
     empty = file_program(ctx, "_empty", empty_file(), (1.0, 1000.0))
-    progs = []
-    for v in variants:
-        bf = export.build(v.spec())
-        progs.append(file_program(ctx, v.id, bf, v.cost_n_range(),
-                                  params={"divide_by_NdotL": False}))
-    pow_bf = _pow_file()
-    pow_prog = file_program(ctx, "_pow", pow_bf, (1.0, 1000.0),
+
+    def program(v):
+        return file_program(ctx, v.id, export.build(v.spec()), v.cost_n_range(),
                             params={"divide_by_NdotL": False})
-    res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
+    progs = [program(v) for v in variants if v.id != POW.id]
+    res = time_programs(ctx, progs, empty, program(POW), groups=groups, repeats=repeats,
                         target_ms=target_ms, inner=inner, progress=progress)
     iters = res.pop("_iters")
     res.pop("_clock", None)
+    res["_pow"] = res[POW.id]
     return res, iters
-
-
-def _pow_file() -> BrdfFile:
-    """The exported shading model with the lobe pow(c, n): the whole-file reference."""
-    from .. import lobes
-    base = next((m for m in lobes.METHODS if getattr(m, "baseline", False)
-                 or (m.exact and m.argument == "NdotH")), None)
-    if base is None:
-        raise BrdfxError("the registry has no exact pow method to compare files with")
-    return export.build(export.ExportSpec("pow", (base.name,),
-                                          export.lobes.Delivery(n_range=(1.0, 1000.0))))
 
 
 # ---------------------------------------------------------------- NumPy evaluator
@@ -420,9 +334,8 @@ def time_numpy(variants: list[Variant], *, size: int = 1 << 16, repeats: int = 5
     rng = np.random.default_rng(1)
     c = rng.random(size).astype(np.float32)
     n = (1.0 + 999.0 * rng.random(size)).astype(np.float32)
-    probes = {"_empty": accuracy.NumpyLobe.probe(EMPTY_LOBE, "brdfx_empty"),
-              "_pow": accuracy.NumpyLobe.probe(POW_LOBE, "brdfx_pow")}
-    for v in variants:
+    probes = {"_empty": accuracy.NumpyLobe.probe(EMPTY_LOBE, "brdfx_empty")}
+    for v in [POW] + [v for v in variants if v.id != POW.id]:
         probes[v.id] = accuracy.NumpyLobe.probe(v.glsl(), v.function_name)
     raw = {k: [] for k in probes}
     for k, p in probes.items():
@@ -437,10 +350,11 @@ def time_numpy(variants: list[Variant], *, size: int = 1 << 16, repeats: int = 5
     out = {}
     for k in probes:
         rounds = [(raw[k][r] - raw["_empty"][r]) / size * 1e9 for r in range(repeats)]
-        pr = [(raw["_pow"][r] - raw["_empty"][r]) / size * 1e9 for r in range(repeats)]
+        pr = [(raw[POW.id][r] - raw["_empty"][r]) / size * 1e9 for r in range(repeats)]
         ratios = [a / b for a, b in zip(rounds, pr) if b > 0]
         q = np.percentile(rounds, [25, 75])
         out[k] = Timing(k, statistics.median(rounds),
                         statistics.median(ratios) if ratios else None,
                         statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds, 0.0)
+    out["_pow"] = out[POW.id]
     return out

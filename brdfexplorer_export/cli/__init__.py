@@ -25,7 +25,7 @@ DEMO_STEPS = (("export", "demo_step"), ("analysis", "demo_figures"),
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line and exit status 2, like every input error
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"brdfx: error: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,7 +1,8 @@
 """Options that mean one thing in every command, and progress on stderr.
 
 --backend numpy|gl   which evaluator runs the file (views, eval, check, paper, figures)
---target T           where cost is measured or counted (bench, select, export --auto)
+--target T           where cost is judged (bench, select, export --auto, fit, isa):
+                     bench/targets.py, the one reading of it; --regime alike
 --param NAME=VALUE   a slider, check box or colour, parsed by brdf/params.py
 --json [FILE]        machine-readable output, to FILE or (no FILE, or '-') stdout
 -o/--output          the file or folder written;  --force  overwrite a foreign file
@@ -45,6 +46,52 @@ def add_json(p, what: str = "machine-readable output") -> None:
 
 def add_force(p, what: str = "overwrite files that brdfx did not write") -> None:
     p.add_argument("--force", action="store_true", help=what)
+
+
+def add_targets(p, allowed=None, regime: bool = True) -> None:
+    """--target (repeatable, its names checked by argparse and listed in --help) and
+    --regime, alike in every command; bench/targets.py reads them."""
+    from ..bench import targets
+    allowed = tuple(allowed or targets.NAMES)
+    help_ = targets.HELP if allowed == targets.NAMES else (
+        f"where cost is counted (repeatable): {', '.join(allowed)}; default: every GPU "
+        "compiler target available here")
+    p.add_argument("--target", action="append", default=None, metavar="T",
+                   choices=allowed, help=help_ + f" (choices: {', '.join(allowed)})")
+    if regime:
+        p.add_argument("--regime", choices=targets.REGIMES,
+                       default=targets.REGIME_DEFAULT, help=targets.REGIME_HELP)
+
+
+def add_select_options(p, *, n_range: bool = True) -> None:
+    """The options of a selection request (select, export --auto)."""
+    from ..bench import choose
+    if n_range:
+        p.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
+                       default=None, help="the n the scene uses (default 1 256)")
+    p.add_argument("--tolerance", type=float, default=None,
+                   help=f"largest acceptable error (default 0.5/255 = "
+                   f"{choose.DEFAULT_TOLERANCE:.5f} absolute)")
+    p.add_argument("--relative", action="store_true",
+                   help="the tolerance is a relative error (|f - cos^n| / cos^n)")
+    p.add_argument("--zone", choices=choose.ZONES, default=None,
+                   help="lobe (0 <= c <= 1; default) or epicenter (cos^n >= 0.5)")
+    add_targets(p)
+    p.add_argument("--quick", action="store_true", help="fewer samples and repeats")
+
+
+def select_request(args, progress=None):
+    """choose.select of the selection options (a note on stderr when the default
+    targets fell back to llvmpipe)."""
+    from ..bench import choose, targets
+    lo, hi = args.n_range or (1.0, 256.0)
+    chosen = targets.parse(args.target)
+    if chosen.note:
+        print(f"brdfx: note: {chosen.note}", file=sys.stderr)
+    tol = choose.DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance
+    return choose.select(lo, hi, targets=chosen, tolerance=tol, relative=args.relative,
+                         zone=args.zone or "lobe", regime=args.regime, quick=args.quick,
+                         progress=progress)
 
 
 def check_precision(args) -> None:

@@ -1,16 +1,19 @@
 """`brdfx export` and `brdfx coefficients`, and the export step of `brdfx demo`."""
 from __future__ import annotations
 
+import argparse
 import os
+import sys
 
 import numpy as np
 
 from .. import lobes
+from ..bench import choose, targets
 from ..brdf import export
 from ..errors import BrdfxError
 from ..lobes import closed_forms
-from . import bench as bench_cli
-from .common import add_force, add_json, write_json
+from .common import (Progress, add_force, add_json, add_select_options, select_request,
+                     write_json)
 
 TABLE_N = (1, 2, 25, 256, 1000)
 
@@ -19,10 +22,10 @@ def add_commands(sub) -> None:
     p = sub.add_parser("export", help="write BRDF Explorer .brdf files",
                        description="Write the standard set of .brdf files (the ones "
                        "committed in brdfs/), or the methods named with --method.")
-    p.add_argument("--method", action="append", metavar="NAME",
-                   choices=[m.name for m in lobes.METHODS],
-                   help="export this method only (repeatable); choices: "
-                   + ", ".join(m.name for m in lobes.METHODS))
+    p.add_argument("--method", action="append", metavar="NAME", type=method_name,
+                   help="export this method only (repeatable): "
+                   + ", ".join(m.name for m in lobes.METHODS) + ", or a fitted family "
+                   "member fit_exp2_d<1-5>, fit_sq_d<1-5>_k<0-12>, fit_rcp_d<1-5>_k<0-12>")
     p.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
                    help="slider range of n (default 1 256)")
     p.add_argument("--coefficients", choices=lobes.MODES, default=None,
@@ -41,7 +44,7 @@ def add_commands(sub) -> None:
     p.add_argument("--auto", action="store_true",
                    help="write only the cheapest method that meets --tolerance over "
                    "--n-range (see brdfx select), with the smallest coefficient table")
-    bench_cli.add_select_options(p, n_range=False)
+    add_select_options(p, n_range=False)
     p.set_defaults(func=run_export)
 
     c = sub.add_parser("coefficients", help="print the paper's coefficients for some n")
@@ -49,6 +52,15 @@ def add_commands(sub) -> None:
     add_json(c)
     add_force(c)
     c.set_defaults(func=run_coefficients)
+
+
+def method_name(text: str) -> str:
+    """argparse type: a registry method or fitted family member (lobes.get)."""
+    try:
+        lobes.get(text)
+    except KeyError as exc:
+        raise argparse.ArgumentTypeError(exc.args[0]) from None
+    return text
 
 
 def selected_specs(args) -> list[export.ExportSpec]:
@@ -79,11 +91,11 @@ def selected_specs(args) -> list[export.ExportSpec]:
 
 def run_export(args) -> int:
     if args.auto:
-        specs = bench_cli.auto_specs(args)
+        specs = auto_specs(args)
         if specs is None:
             return 1
     else:
-        bench_cli.reject_select_options(args)
+        reject_select_options(args)
         specs = selected_specs(args)
     if args.check:
         stale = export.check_specs(specs, args.output)
@@ -97,6 +109,34 @@ def run_export(args) -> int:
     for path in paths:
         print(f"wrote {path}")
     return 0
+
+
+def reject_select_options(args) -> None:
+    used = [o for o in ("tolerance", "relative", "zone", "target", "quick")
+            if getattr(args, o, None) not in (None, False)]
+    if args.regime != targets.REGIME_DEFAULT:
+        used.append("regime")
+    if used:
+        raise BrdfxError(f"{', '.join('--' + o for o in used)} only work with --auto")
+
+
+def auto_specs(args):
+    """For `brdfx export --auto`: the selected method alone, smallest table for the
+    range; None when no method meets the tolerance (exit status 1, as `select`)."""
+    clash = [o for o in ("method", "coefficients", "n", "form")
+             if getattr(args, o, None)]
+    if clash:
+        raise BrdfxError(f"--auto chooses the method and its coefficients itself; drop "
+                         f"{', '.join('--' + o for o in clash)}")
+    progress = Progress()
+    got = select_request(args, progress)
+    progress.done()
+    print(got.table(), file=sys.stderr)
+    if got.winner is None:
+        print(f"brdfx: {got.failure()}", file=sys.stderr)
+        return None
+    return [choose.export_spec(got.winner.variant, got.lo, got.hi, args.name,
+                               args.argument)]
 
 
 def coefficient_rows(ns) -> list[dict]:

@@ -3,26 +3,26 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 
 from .. import outputs
-from ..bench import choose, counted, fit
+from ..bench import choose, fit, targets
 from ..bench.choose import DEFAULT_TOLERANCE, ZONES, check_range
-from ..brdf import export
 from ..errors import BrdfxError
-from .common import Progress, add_json, write_json
+from ..brdf import export
+from .common import Progress, add_json, add_targets, write_json
+
 
 def add_commands(sub) -> None:
     p = sub.add_parser("fit", help="the cheapest lobe (fitted families included) within "
-                       "a tolerance on a target; writes its .brdf",
+                       "a tolerance on its targets; writes its .brdf",
                        description="Search every registry method and fitted family "
                        "member for a fixed n or an n range, verify each in float32 on "
-                       "Mesa and in the GLSL evaluator, cost it on the target, and write "
-                       "the cheapest that meets the tolerance, with a table of every "
-                       "candidate.")
-    p.add_argument("--target", default="llvmpipe",
-                   help="llvmpipe (timed, the lobe alone; default), opcount (counted by "
-                   "the project's static count, the lobe alone) or a GPU compiler target "
-                   "(gfx1100, sm_90: counted, the whole exported file)")
+                       "Mesa and in the GLSL evaluator, cost those within the tolerance "
+                       "on the targets (timed: the lobe alone; opcount: the lobe alone; "
+                       "GPU compiler targets: the whole exported file) and write the "
+                       "cheapest on its worst target, with a table of every candidate.")
+    add_targets(p)
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--n", type=float, help="a fixed n (coefficients baked)")
     g.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
@@ -35,9 +35,6 @@ def add_commands(sub) -> None:
     p.add_argument("--gamma", type=float, default=1.0, help="with --display (default 1)")
     p.add_argument("--zone", choices=ZONES, default="lobe",
                    help="where the error counts: lobe (0 <= c <= 1, default) or epicenter")
-    p.add_argument("--regime", choices=counted.REGIMES, default="issue",
-                   help="counted targets: issue (every instruction one slot, default) or "
-                   "trans (bound by the busier of ALU and special-function unit)")
     p.add_argument("-o", "--output", default=os.path.join("brdfx-out", "fit"),
                    help="output folder (default: brdfx-out/fit)")
     p.add_argument("--force", action="store_true",
@@ -57,8 +54,13 @@ def tolerance_of(args) -> float:
     return fit.display_tolerance(args.exposure, args.gamma, bits=int(args.display[:-3]))
 
 
+def stem_of(label: str) -> str:
+    """The written file's stem: the winner's label, marked fit_ once."""
+    stem = label.replace("/", "_").replace(":", "_").replace("=", "")
+    return stem if stem.startswith("fit_") else "fit_" + stem
+
+
 def run_fit(args) -> int:
-    from ..bench import timing
     lo, hi = (args.n, args.n) if args.n is not None else tuple(args.n_range)
     check_range(lo, hi)
     if lo < 1.0:
@@ -66,40 +68,41 @@ def run_fit(args) -> int:
     tol = tolerance_of(args)
     if args.json:
         outputs.resolve(args.json, args.force)
-    ctx = timing.device_context("llvmpipe")
+    chosen = targets.parse(args.target)
+    if chosen.note:
+        print(f"brdfx: note: {chosen.note}", file=sys.stderr)
     progress = Progress()
-    cands, winner, metric = fit.run(
-        args.target, lo, hi, tolerance=tol, zone=args.zone, regime=args.regime, ctx=ctx,
-        quick=args.quick, progress=progress)
+    got = choose.select(lo, hi, targets=chosen, tolerance=tol, zone=args.zone,
+                        regime=args.regime, quick=args.quick, evaluator=True,
+                        whole_files=True, progress=progress)
     progress.done()
-    table = format_rows(cands, winner, metric, tol, args)
+    table = format_rows(got)
     to_stdout = args.json == outputs.STDOUT
     if args.json:
-        write_json(rows_json(cands, winner, metric, tol, args), args.json, args.force)
+        write_json(rows_json(got), args.json, args.force)
     if not to_stdout:
         print(table)
-    if winner is None:
+    if got.winner is None:
         return 1
-    spec = winner.variant.spec("fit_" + winner.label.replace("/", "_").replace(":", "_")
-                               .replace("=", ""))
+    spec = got.winner.variant.spec(stem_of(got.winner.label))
     paths = export.write_specs([spec], args.output, force=args.force)
     txt = outputs.write(os.path.join(args.output, spec.stem + ".txt"),
-                        f"# {outputs.GENERATOR} (brdfx fit): "
-                        f"{request_line(args, lo, hi, tol)}\n{table}\n", force=args.force)
+                        f"# {outputs.GENERATOR} (brdfx fit): {request_line(got)}\n"
+                        f"{table}\n", force=args.force)
     if not to_stdout:
         print(f"wrote {paths[0]} and {txt}")
     return 0
 
 
-def request_line(args, lo, hi, tol) -> str:
-    n = f"n = {lo:g}" if lo == hi else f"n in [{lo:g}, {hi:g}]"
-    return (f"target {args.target}, {n}, tolerance {tol:.3g} ({args.zone}), "
-            f"regime {args.regime}")
+def request_line(got) -> str:
+    n = f"n = {got.lo:g}" if got.lo == got.hi else f"n in [{got.lo:g}, {got.hi:g}]"
+    return (f"targets {', '.join(got.targets)}, {n}, tolerance {got.tolerance:.3g} "
+            f"({got.metric}), regime {got.regime}")
 
 
-def cost_kind(args) -> str:
-    kind = choose.cost_kind(args.target, whole_files=True)
-    return kind if kind.startswith("timed") else f"{kind}, regime {args.regime}"
+def cost_kind(got, target) -> str:
+    kind = targets.kind(target, whole_files=True)
+    return kind if kind.startswith("timed") else f"{kind}, regime {got.regime}"
 
 
 def _cost_text(entry) -> str:
@@ -123,25 +126,28 @@ def _pow_text(cands, target) -> str:
     return f"{e['cycles'] / e['vs_pow']:g} cyc"
 
 
-def format_rows(cands, winner, metric, tol, args) -> str:
-    t = args.target
+def format_rows(got) -> str:
+    """One row per candidate: both errors, the cost on each target, the decision."""
     err = lambda c, k: "-" if c.extra.get(k) is None else f"{c.extra[k]:.3g}"
-    lines = [f"cost on {t}: {cost_kind(args)}; relative to pow(c, n) there "
-             f"({_pow_text(cands, t)})",
-             f"{'candidate':44s} {'error Mesa':>10s} {'evaluator':>10s} {'at n':>7s} "
-             f"{'cost on ' + t:>38s}  decision"]
-    order = sorted(cands, key=lambda c: (not c.kept, c.worst[0], c.label))
+    lines = [f"cost on {t}: {cost_kind(got, t)}; relative to pow(c, n) there "
+             f"({_pow_text(got.candidates, t)})" for t in got.targets]
+    lines.append(f"{'candidate':44s} {'error Mesa':>10s} {'evaluator':>10s} {'at n':>7s} "
+                 + " ".join(f"{'cost on ' + t:>38s}" for t in got.targets) + "  decision")
+    order = sorted(got.candidates, key=lambda c: (not c.kept, c.worst[0], c.label))
     for c in order:
         at = "-" if c.worst_n is None else f"{c.worst_n:g}"
         lines.append(f"{c.label:44s} {err(c, 'error_gl'):>10s} "
                      f"{err(c, 'error_evaluator'):>10s} {at:>7s} "
-                     f"{_cost_text(c.costs.get(t)):>38s}  {c.reason}")
-    if winner is None:
-        lines.append(f"no candidate meets tolerance {tol:.3g} ({metric})")
+                     + " ".join(f"{_cost_text(c.costs.get(t)):>38s}" for t in got.targets)
+                     + f"  {c.reason}")
+    w = got.winner
+    if w is None:
+        lines.append(f"no candidate meets tolerance {got.tolerance:.3g} ({got.metric})")
     else:
-        lines.append(f"selected: {winner.label}, {metric} {winner.max_error:.3g} <= "
-                     f"{tol:.3g}, cost {_cost_text(winner.costs[t])} on {t} "
-                     f"({cost_kind(args)})")
+        t = got.decided_by
+        lines.append(f"selected: {w.label}, {got.metric} {w.max_error:.3g} <= "
+                     f"{got.tolerance:.3g}, cost {_cost_text(w.costs[t])} on {t} "
+                     f"({cost_kind(got, t)}), its worst target")
     return "\n".join(lines)
 
 
@@ -149,11 +155,11 @@ def _num(x):
     return None if x is None or not math.isfinite(x) else float(x)
 
 
-def rows_json(cands, winner, metric, tol, args) -> dict:
-    return {"target": args.target, "cost": cost_kind(args), "regime": args.regime,
-            "metric": metric, "tolerance": tol,
-            "winner": winner.label if winner else None,
+def rows_json(got) -> dict:
+    return {**got.as_json(),
+            "cost": {t: cost_kind(got, t) for t in got.targets},
+            "winner": got.winner.label if got.winner else None,
             "candidates": [{**c.as_json(), "max_error": _num(c.max_error),
                             "error_gl": _num(c.extra.get("error_gl")),
                             "error_evaluator": _num(c.extra.get("error_evaluator"))}
-                           for c in cands]}
+                           for c in got.candidates]}

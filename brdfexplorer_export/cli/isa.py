@@ -1,11 +1,11 @@
 """`brdfx isa`: instruction counts and modelled cycles of .brdf files on GPU targets."""
 from __future__ import annotations
 
-from .. import lobes
+from .. import lobes, outputs
 from ..backends import isa
+from ..bench import targets
 from ..errors import BrdfxError
-from .. import outputs
-from .common import add_force, add_json, write_json
+from .common import add_force, add_json, add_targets, write_json
 
 
 def add_commands(sub) -> None:
@@ -19,10 +19,10 @@ def add_commands(sub) -> None:
         "from the GLSL, NVRTC --use_fast_math + ptxas -O3. Counted, not timed.")
     p.add_argument("files", nargs="*", metavar="FILE", help="analytic .brdf files")
     p.add_argument("--method", action="append", default=[], metavar="NAME",
-                   help="a registry method (repeatable, or 'all'): its exported file, or "
-                   f"with --lobe its lobe function alone ({', '.join(lobes.BY_NAME)})")
-    p.add_argument("--target", required=True, metavar="T",
-                   help=f"one of: {', '.join(isa.TARGETS)}")
+                   help="a registry method or fitted family member (repeatable, or "
+                   "'all': the registry): its exported file, or with --lobe its lobe "
+                   f"function alone ({', '.join(lobes.BY_NAME)}, fit_...)")
+    add_targets(p, allowed=targets.GPU + (targets.ALL,), regime=False)
     p.add_argument("--lobe", action="store_true",
                    help="count the methods' lobe functions alone, not whole files")
     p.add_argument("--n-mode", choices=("uniform", "lane", "both"), default="both",
@@ -37,8 +37,10 @@ def add_commands(sub) -> None:
 def jobs_of(args) -> list:
     methods = list(lobes.BY_NAME) if "all" in args.method else args.method
     for m in methods:
-        if m not in lobes.BY_NAME:
-            raise BrdfxError(f"unknown method {m!r} (known: {', '.join(lobes.BY_NAME)})")
+        try:
+            lobes.get(m)
+        except KeyError as exc:
+            raise BrdfxError(exc.args[0]) from None
     if args.lobe and args.files:
         raise BrdfxError("--lobe counts registry lobes alone: give --method, not files")
     if not args.files and not methods:
@@ -50,24 +52,34 @@ def jobs_of(args) -> list:
 
 
 def run_isa(args) -> int:
+    """One table (or JSON object) per target; JSON: that object for one target, else
+    {"targets": [one per target]}."""
     if args.json:
         outputs.resolve(args.json, args.force)
     jobs = jobs_of(args)
-    reports = isa.isa_costs(jobs, args.target)
+    chosen = targets.parse(args.target, allowed=targets.GPU + (targets.ALL,))
+    per_target = [isa.isa_costs(jobs, t) for t in chosen]
     if args.json:
-        out = {"target": args.target, "compiler": reports[0].compiler,
-               "model": reports[0].model, "cycles_unit": isa.CYCLES_UNIT,
-               "files": [r.to_json() for r in reports]}
-        if args.asm:
-            for entry, r in zip(out["files"], reports):
-                entry["assembly"] = r.assembly
-        write_json(out, args.json, args.force)
+        docs = [json_of(t, reports, args.asm) for t, reports in zip(chosen, per_target)]
+        write_json(docs[0] if len(docs) == 1 else {"targets": docs}, args.json,
+                   args.force)
         return 0
-    print(format_table(reports))
-    if args.asm:
-        for r in reports:
-            print(f"\n== {label(r)}\n{r.assembly}")
+    for i, reports in enumerate(per_target):
+        print(("\n" if i else "") + format_table(reports))
+        if args.asm:
+            for r in reports:
+                print(f"\n== {label(r)}\n{r.assembly}")
     return 0
+
+
+def json_of(target: str, reports, asm: bool) -> dict:
+    out = {"target": target, "compiler": reports[0].compiler,
+           "model": reports[0].model, "cycles_unit": isa.CYCLES_UNIT,
+           "files": [r.to_json() for r in reports]}
+    if asm:
+        for entry, r in zip(out["files"], reports):
+            entry["assembly"] = r.assembly
+    return out
 
 
 def label(r) -> str:
