@@ -6,9 +6,8 @@ Public API:
     load(path) / loads(text)                  read an analytic .brdf and evaluate its GLSL
     BrdfxError                                every user-caused error (file, line, column)
 """
-__version__ = "0.1.0"
-
-from .errors import BrdfxError  # noqa: E402
+from .errors import BrdfxError
+from .version import __version__
 
 
 def __getattr__(name):

@@ -29,7 +29,7 @@ import tempfile
 
 import numpy as np
 
-from . import __version__
+from .version import __version__
 from .errors import BrdfxError
 
 MARK = "brdfexplorer_export"

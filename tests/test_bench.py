@@ -20,7 +20,7 @@ from brdfexplorer_export import cli
 from brdfexplorer_export import lobes
 from brdfexplorer_export.lobes import closed_forms
 from brdfexplorer_export.analysis import stability
-from brdfexplorer_export.bench import variants
+from brdfexplorer_export.analysis import variants
 from brdfexplorer_export.bench import choose as sel
 from brdfexplorer_export.errors import BrdfxError
 

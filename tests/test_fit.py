@@ -10,7 +10,7 @@ import pytest
 from brdfexplorer_export import lobes
 from brdfexplorer_export.backends import gl, isa
 from brdfexplorer_export.bench import choose, counted, fit, targets
-from brdfexplorer_export.bench.variants import Variant
+from brdfexplorer_export.analysis.variants import Variant
 from brdfexplorer_export.brdf import export
 from brdfexplorer_export.cli import main
 from brdfexplorer_export.errors import BrdfxError

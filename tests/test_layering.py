@@ -1,5 +1,5 @@
-"""The package's rooms: nothing outside cli/ imports cli/, and there are no import
-cycles between modules (imports inside functions count too)."""
+"""The package's rooms: nothing outside cli/ imports cli/, no import cycles between
+modules, and the rooms in one written order (imports inside functions count too)."""
 import ast
 import pathlib
 
@@ -76,3 +76,45 @@ def test_every_folder_is_a_package():
     bare = sorted(str(d.relative_to(PKG)) for d in PKG.rglob("*") if d.is_dir()
                   and any(d.glob("*.py")) and not (d / "__init__.py").exists())
     assert not bare, bare
+
+
+# The package's rooms, lowest first: a module imports only from its own room or from a
+# room before it. version and errors are read by all; lobes is the registry's maths;
+# outputs the one write policy; brdf the .brdf format (files, parameters, BRDF
+# Explorer's frame, the exporter); glsl the evaluator and printers; backends the doors
+# to compilers (NumPy evaluator, GL, GPU ISA); analysis what is measured (variants,
+# accuracy, stability, checks); views what is drawn; bench cost, targets and selection;
+# cli argparse and printing. The package facade (__init__, __main__) sits on top.
+ORDER = ("version", "errors", "lobes", "outputs", "brdf", "glsl", "backends", "analysis",
+         "views", "bench", "cli", "(facade)")
+
+
+def room(module: str) -> str:
+    parts = module.split(".")
+    return "(facade)" if len(parts) == 1 or parts[1] == "__main__" else parts[1]
+
+
+def test_every_room_is_in_the_order():
+    assert {room(m) for m in GRAPH} == set(ORDER)
+
+
+def test_imports_follow_the_room_order():
+    rank = {r: i for i, r in enumerate(ORDER)}
+    bad = sorted(f"{m} ({room(m)}) imports {d} ({room(d)})" for m, ds in GRAPH.items()
+                 for d in ds if rank[room(d)] > rank[room(m)])
+    assert not bad, bad
+
+
+def test_the_order_test_can_fail():
+    # an edge against the order is seen: glsl.program reads brdf.file (allowed); the
+    # reverse would be flagged
+    assert f"{ROOT}.brdf.file" in GRAPH[f"{ROOT}.glsl.program"]
+    assert ORDER.index("brdf") < ORDER.index("glsl")
+
+
+def test_no_cli_module_imports_another_commands_module():
+    # cli.common (shared options) and the package's own main are the only shared rooms
+    shared = {f"{ROOT}.cli", f"{ROOT}.cli.common"}
+    bad = sorted(f"{m} imports {d}" for m, ds in GRAPH.items() if m.startswith(f"{ROOT}.cli.")
+                 for d in ds if d.startswith(f"{ROOT}.cli") and d not in shared and d != m)
+    assert not bad, bad

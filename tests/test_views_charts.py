@@ -6,7 +6,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from brdfexplorer_export.bench import charts, recommend  # noqa: E402
-from brdfexplorer_export.bench.variants import SCORE_N  # noqa: E402
+from brdfexplorer_export.analysis.variants import SCORE_N  # noqa: E402
 from viewhelpers import overlapping, text_boxes  # noqa: E402
 
 

@@ -36,7 +36,7 @@ from .. import lobes
 from ..backends import gl
 from ..brdf.file import BrdfFile
 from ..errors import BrdfxError
-from ..bench.variants import Variant
+from .variants import Variant
 
 REPORT_N = (1.0, 10.0, 25.0, 100.0, 256.0, 1000.0, 10000.0)
 VISIBLE = 0.5 / 255.0

@@ -40,7 +40,7 @@ import numpy as np
 from ..lobes import closed_forms
 from .. import lobes
 from . import references
-from ..views import geometry
+from ..brdf import frame
 from ..brdf import params as P
 from ..brdf.file import load_file
 from ..backends import BackendUnavailable, open_program
@@ -68,7 +68,7 @@ def hemisphere_directions() -> np.ndarray:
     th = np.radians(THETAS_DEG[1:])
     ph = np.arange(PHI_COUNT) * (2 * np.pi / PHI_COUNT)
     tt, pp = np.meshgrid(th, ph, indexing="ij")
-    d = geometry.direction(tt, pp).reshape(-1, 3)
+    d = frame.direction(tt, pp).reshape(-1, 3)
     return np.concatenate([[[0.0, 0.0, 1.0]], d])
 
 
@@ -211,7 +211,7 @@ def albedo_quadrature(na: int, nb: int):
     beta = (np.arange(nb) + 0.5) * (2 * np.pi / nb)
     aa, bb = np.meshgrid(alpha, beta, indexing="ij")
     w = (np.sin(aa) * dalpha[:, None] * (2 * np.pi / nb)).ravel()
-    return geometry.direction(aa, bb).reshape(-1, 3), w
+    return frame.direction(aa, bb).reshape(-1, 3), w
 
 
 def albedo(prog, s, thetas_deg=ALBEDO_THETAS_DEG, res=ALBEDO_RES):
@@ -225,8 +225,8 @@ def _albedo(prog, s, thetas_deg, res):
     coarse = albedo_quadrature(res[0] // 2, res[1] // 2)
     Ls, Vs, spans = [], [], []
     for th in thetas_deg:
-        L = geometry.incident_direction(th, ALBEDO_PHI_DEG)
-        R = rotation_to(geometry.mirror_direction(L))
+        L = frame.incident_direction(th, ALBEDO_PHI_DEG)
+        R = rotation_to(frame.mirror_direction(L))
         for local, _ in (fine, coarse):
             V = local @ R.T
             Ls.append(np.broadcast_to(L, V.shape))

@@ -31,7 +31,7 @@ from ..brdf import export
 from .. import lobes
 from .accuracy import c_grid, f32, metrics
 from ..errors import BrdfxError
-from ..bench.variants import WIDE, Variant, delivery, modes_of, with_literal
+from .variants import WIDE, Variant, delivery, modes_of, with_literal
 
 STABILITY_N = (0.5, 1.0, 1.0 + 1e-6, 2.0, 10.0, 256.0, 1000.0, 1e4, 1e5)
 SLIDER = "slider"        # the column of fractional n from a 1..1000 slider (1000 steps)

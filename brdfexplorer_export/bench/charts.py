@@ -9,7 +9,7 @@ from typing import Callable
 
 import numpy as np
 
-from .variants import SCORE_N
+from ..analysis.variants import SCORE_N
 
 N_CLASSES = (("low n <= 10", 0.0, 10.0), ("mid 10 < n < 256", 10.0 + 1e-9, 256.0 - 1e-9),
              ("high n >= 256", 256.0, math.inf))

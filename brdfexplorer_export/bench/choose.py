@@ -37,7 +37,7 @@ from ..backends import gl
 from ..brdf import export
 from ..errors import BrdfxError
 from . import targets as targets_mod
-from .variants import Variant, modes_of
+from ..analysis.variants import Variant, modes_of
 
 DEFAULT_TOLERANCE = 0.5 / 255.0
 ZONES = ("lobe", "epicenter")

@@ -23,7 +23,7 @@ from __future__ import annotations
 from ..backends import isa
 from ..brdf import export
 from ..errors import BrdfxError
-from .variants import Variant
+from ..analysis.variants import Variant
 
 POW = Variant("blinn_phong")
 RESOLUTION_CYCLES = 1.0

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from .choose import DEFAULT_TOLERANCE, Candidate, choose
-from .variants import SCORE_N
+from ..analysis.variants import SCORE_N
 
 def _worst(entry, ns, metric):
     rows = {float(r["n"]): r for r in entry["errors"] if r["precision"] == "float32"}

@@ -2,7 +2,7 @@
 
 The timing harness is bench/timing.py, the error sweeps analysis/accuracy.py, the
 stability matrix analysis/stability.py; this module runs them side by side for every
-variant (bench/variants.py) and collects what the tables, the JSON and the charts show.
+variant (analysis/variants.py) and collects what the tables, the JSON and the charts show.
 """
 from __future__ import annotations
 
@@ -18,7 +18,8 @@ from ..brdf import export
 from ..errors import BrdfxError
 from ..glsl.opcount import op_counts
 from ..lobes import closed_forms
-from . import counted, targets, timing, variants
+from ..analysis import variants
+from . import counted, targets, timing
 
 
 # literal variants: coefficients baked anew at each n of the common score set and of

@@ -39,7 +39,7 @@ import numpy as np
 from ..brdf import export
 from ..backends import gl
 from ..brdf.file import BrdfFile
-from .variants import Variant
+from ..analysis.variants import Variant
 
 LOCAL_SIZE = gl.LOCAL_SIZE
 POW = Variant("blinn_phong")   # the reference: every cost is relative to it, same rounds

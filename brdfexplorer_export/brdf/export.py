@@ -11,7 +11,8 @@ import dataclasses
 import os
 from dataclasses import dataclass, field
 
-from .. import __version__, lobes, outputs
+from .. import lobes, outputs
+from ..version import __version__
 from .file import BrdfFile, Parameter, format_file
 from ..errors import BrdfxError
 from ..lobes.literals import glsl_float

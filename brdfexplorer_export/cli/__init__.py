@@ -14,7 +14,7 @@ import importlib
 import sys
 import warnings
 
-from .. import __version__
+from ..version import __version__
 from ..errors import BrdfxError
 
 COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view")

@@ -31,6 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..brdf.frame import (N, X, Y, direction, incident_direction,  # noqa: F401
+                          mirror_direction)
 from ..errors import BrdfxError
 
 LUMINANCE = (0.3, 0.59, 0.11)
@@ -39,24 +41,9 @@ POLAR_SAMPLES = 361            # a = 0 .. 180 deg, 0.5 deg steps
 CARTESIAN_SAMPLES = 361        # theta_V = -90 .. 90 deg, 0.5 deg steps
 SPHERE_MARGIN = 1.1            # LitSphereWidget::sphereMargin
 SPHERE_BACKGROUND = 0.25       # glClearColor(0.25, 0.25, 0.25)
-N = np.array([0.0, 0.0, 1.0])
-X = np.array([1.0, 0.0, 0.0])
-Y = np.array([0.0, 1.0, 0.0])
 
 
 # ---------------------------------------------------------------- directions
-
-def direction(theta, phi):
-    """Unit vectors (sin t cos p, sin t sin p, cos t) for angles in radians (broadcast)."""
-    theta, phi = np.broadcast_arrays(np.asarray(theta, dtype=np.float64),
-                                     np.asarray(phi, dtype=np.float64))
-    s = np.sin(theta)
-    return np.stack([s * np.cos(phi), s * np.sin(phi), np.cos(theta)], axis=-1)
-
-
-def incident_direction(theta_deg: float = 45.0, phi_deg: float = 45.0) -> np.ndarray:
-    return direction(np.radians(theta_deg), np.radians(phi_deg))
-
 
 def polar_angles() -> np.ndarray:
     """The 361 screen angles a (radians): 0 .. pi in pi/360 steps (PlotPolarWidget)."""
@@ -77,11 +64,6 @@ def cartesian_thetas() -> np.ndarray:
 def cartesian_view_directions(phi_v_deg: float = 45.0) -> np.ndarray:
     """V = (sin(-tv) cos pv, sin(-tv) sin pv, cos tv) (brdftemplateAnglePlot.vert)."""
     return direction(-cartesian_thetas(), np.radians(phi_v_deg))
-
-
-def mirror_direction(L) -> np.ndarray:
-    """reflect(-L, N) for N = (0, 0, 1)."""
-    return np.asarray(L, dtype=np.float64) * np.array([-1.0, -1.0, 1.0])
 
 
 # ---------------------------------------------------------------- plotted value

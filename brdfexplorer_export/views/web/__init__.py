@@ -18,7 +18,8 @@ import os
 import re
 from importlib import resources
 
-from ... import __version__, outputs
+from ... import outputs
+from ...version import __version__
 from ...errors import BrdfxError
 from ...glsl import program as glsl_program
 from ...glsl.emit import glsles
