@@ -12,7 +12,8 @@ from viewhelpers import BAD, BRDFS
 
 
 def report(path, backend, *params):
-    return checks.run_checks(str(path), list(params), backend)
+    """run_checks from Python: settings as (name, value text) pairs, no --param text."""
+    return checks.run_checks(str(path), [tuple(p.split("=", 1)) for p in params], backend)
 
 
 def by_check(rep):

@@ -42,7 +42,6 @@ from .. import lobes
 from . import references
 from ..brdf import frame
 from ..brdf import params as P
-from ..brdf.file import load_file
 from ..backends import BackendUnavailable, open_program
 from ..errors import BrdfxError
 
@@ -382,28 +381,28 @@ def file_mode(bf, mode: str = "auto") -> tuple[str, str]:
     return "brdf", "auto: no lobe method named in the header"
 
 
-def run_checks(path, pinned_text=(), backend="numpy", seed=0, *, mode="auto",
+def run_checks(path, assignments=(), backend="numpy", seed=0, *, mode="auto",
                only=(), skip=(), strict=False) -> dict:
-    """The report dict of `brdfx check --json`. A file that fails to load or compile is
-    a failed 'load' finding; an unreadable path, a bad --param, --only/--skip/--mode or
-    a backend that is not available here raise BrdfxError (exit status 2)."""
+    """The report dict of `brdfx check --json`, the parameters pinned by assignments
+    ((name, value text) pairs, brdf/params.py). A file that fails to load or compile is
+    a failed 'load' finding; an unreadable path, a bad setting, only/skip/mode or a
+    backend that is not available here raise BrdfxError (exit status 2)."""
     if not os.path.isfile(path):
         raise BrdfxError("no such file", path)
     wanted = selected_checks(only, skip)
-    assignments = P.parse_assignments(pinned_text)
     findings = []
     head = {"file": path, "backend": backend, "strict": bool(strict)}
     try:
-        bf = load_file(path)
-    except BrdfxError as exc:
-        return {**_load_failed(path, backend, exc), "strict": bool(strict)}
-    pinned = P.settings_for([bf], assignments)[0] if assignments else {}
-    try:
-        prog = open_program(path, backend)
-        prog.evaluate([0, 0, 1], [0, 0, 1], params=pinned or None)
+        prog = open_program(path, backend)        # the file, read once, travels with it
     except BackendUnavailable:
         raise
-    except BrdfxError as exc:
+    except BrdfxError as exc:                     # does not load or compile: a finding
+        return {**_load_failed(path, backend, exc), "strict": bool(strict)}
+    bf = prog.file
+    pinned = P.settings_for([bf], assignments)[0] if assignments else {}
+    try:
+        prog.evaluate([0, 0, 1], [0, 0, 1], params=pinned or None)
+    except BrdfxError as exc:                     # fails on first evaluation: a finding
         return {**_load_failed(path, backend, exc), "strict": bool(strict)}
     kind, why = file_mode(bf, mode)
     skipped = {c: "not selected (--only/--skip)" for c in CHECKS if c not in wanted}

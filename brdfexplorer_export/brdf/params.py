@@ -1,16 +1,16 @@
-"""`--param NAME=VALUE`: parsing, and applying one list of settings to several files.
+"""Parameter settings: a value written as text, applied to several files at once.
 
-A setting applies to every file that has a parameter of that name (so files that share
-parameter names, like the project's, are compared at the same values); a name that no
-file has is an error. Values: a number for a float slider, 0/1/true/false/on/off/yes/no
-for a check box, `R,G,B` for a colour; non-finite numbers are refused. BRDF Explorer's
-sliders clamp to their range; a value outside it is evaluated as asked, with one
-warning on stderr naming the range (`warn`).
+A setting (name, text) applies to every file that has a parameter of that name (so
+files that share parameter names, like the project's, are compared at the same
+values); a name that no file has is an error. Values: a number for a float slider,
+0/1/true/false/on/off/yes/no for a check box, `R,G,B` for a colour; non-finite numbers
+are refused. BRDF Explorer's sliders clamp to their range; a value outside it is
+evaluated as asked, with one `SettingWarning` naming the range (the CLI prints it).
 """
 from __future__ import annotations
 
 import math
-import sys
+import warnings
 
 from ..errors import BrdfxError
 
@@ -18,21 +18,13 @@ _TRUE = {"1", "true", "on", "yes"}
 _FALSE = {"0", "false", "off", "no"}
 
 
-def parse_assignments(items) -> list[tuple[str, str]]:
-    """['n=25', ...] -> [('n', '25'), ...]; BrdfxError for a malformed item."""
-    out = []
-    for item in items or ():
-        name, sep, value = item.partition("=")
-        name, value = name.strip(), value.strip()
-        if not sep or not name or not value:
-            raise BrdfxError(f"--param {item!r}: expected NAME=VALUE")
-        out.append((name, value))
-    return out
+class SettingWarning(UserWarning):
+    """A setting that is evaluated as given though BRDF Explorer would not show it."""
 
 
 def convert(param, text: str, where: str | None = None):
     """The value of `text` for brdf.file.Parameter `param` (BrdfxError if unreadable)."""
-    label = f"--param {param.name}={text}"
+    label = f"parameter {param.name} = {text!r}"
     if param.kind == "bool":
         low = text.lower()
         if low in _TRUE:
@@ -52,13 +44,9 @@ def convert(param, text: str, where: str | None = None):
     return tuple(values) if param.kind == "color" else values[0]
 
 
-def _warn_stderr(message: str) -> None:
-    print(f"brdfx: warning: {message}", file=sys.stderr)
-
-
-def settings_for(files, assignments, warn=_warn_stderr) -> list[dict]:
-    """For each BrdfFile, the dict of the assignments that apply to it (converted).
-    A float outside a slider's range is kept; warn(message) is called once for it."""
+def settings_for(files, assignments) -> list[dict]:
+    """For each BrdfFile, the dict of the (name, text) assignments that apply to it
+    (converted). A float outside a slider's range is kept, with one SettingWarning."""
     out = [dict() for _ in files]
     warned = set()
     for name, text in assignments:
@@ -71,12 +59,13 @@ def settings_for(files, assignments, warn=_warn_stderr) -> list[dict]:
                     if (p.kind == "float" and p.min is not None and p.max is not None
                             and not p.min <= v <= p.max and (name, p.min, p.max) not in warned):
                         warned.add((name, p.min, p.max))
-                        warn(f"--param {name}={text} is outside the slider range "
-                             f"{p.min:g} .. {p.max:g} of {bf.path or 'the file'} (BRDF "
-                             f"Explorer clamps its slider there); evaluated as given")
+                        warnings.warn(SettingWarning(
+                            f"parameter {name} = {text} is outside the slider range "
+                            f"{p.min:g} .. {p.max:g} of {bf.path or 'the file'} (BRDF "
+                            f"Explorer clamps its slider there); evaluated as given"))
         if not used:
-            raise BrdfxError(f"--param {name}={text}: no file has a parameter named "
-                             f"{name!r}")
+            raise BrdfxError(f"parameter {name} = {text!r}: no file has a parameter "
+                             f"named {name!r}")
     return out
 
 

@@ -46,18 +46,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+DEMO_SAYS = {"export": "exporting the .brdf files", "demo_figures": "drawing the figures",
+             "demo_claims": "checking the paper's claims", "view": "writing the web view",
+             "bench": "the quick bench (timing on llvmpipe, counts, errors, stability)"}
+
+
 def run_demo(args) -> int:
     import os
     from .. import outputs
+    from .common import Progress
     out = args.output
+    progress = Progress()
+    progress.stage(f"brdfx demo: {len(DEMO_STEPS)} steps into {os.path.abspath(out)}")
     with outputs.Plan(args.force) as plan:
         plan.folder(out)
         lines = [f"brdfx demo {__version__}: output in {os.path.abspath(out)}"]
-        for module, func in DEMO_STEPS:
+        for i, (module, func) in enumerate(DEMO_STEPS):
+            progress.stage(f"step {i + 1}/{len(DEMO_STEPS)}: "
+                           f"{DEMO_SAYS.get(func, DEMO_SAYS.get(module, module))}")
             step = getattr(importlib.import_module(f".{module}", __package__), func)
             lines += step(out, args, plan)
+    lines.append(f"brdfx demo: done in {progress.elapsed():.0f} s")
     print("\n".join(lines))
     return 0
+
+
+def _say_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"brdfx: warning: {message}", file=sys.stderr)
 
 
 def main(argv=None) -> int:
@@ -65,6 +80,9 @@ def main(argv=None) -> int:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
         warnings.simplefilter("ignore", RuntimeWarning)
+        # the library's warnings (brdf/params.py: a slider value out of range) are
+        # said once each, on one line, like errors
+        warnings.showwarning = _say_warning
         parser = build_parser()
         try:
             args = parser.parse_args(argv)

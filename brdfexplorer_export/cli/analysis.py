@@ -8,7 +8,8 @@ import os
 from .. import outputs
 from ..analysis import checks, claims, measure
 from ..views import figures
-from .common import add_backend, add_force, add_json, add_param, write_json
+from .common import (add_backend, add_force, add_json, add_param, param_assignments,
+                     write_json)
 
 
 def add_commands(sub) -> None:
@@ -83,7 +84,8 @@ def run_paper(args) -> int:
 def run_check(args) -> int:
     if args.json:
         outputs.resolve(args.json, args.force)
-    report = checks.run_checks(args.file, args.param, args.backend, args.seed,
+    report = checks.run_checks(args.file, param_assignments(args.param), args.backend,
+                               args.seed,
                                mode=args.mode, only=args.only, skip=args.skip,
                                strict=args.strict)
     if args.json:

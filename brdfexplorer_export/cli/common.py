@@ -3,7 +3,8 @@
 --backend numpy|gl   which evaluator runs the file (views, eval, check, paper, figures)
 --target T           where cost is judged (bench, select, export --auto, fit, isa):
                      bench/targets.py, the one reading of it; --regime alike
---param NAME=VALUE   a slider, check box or colour, parsed by brdf/params.py
+--param NAME=VALUE   a slider, check box or colour: split here, converted per file by
+                     brdf/params.py
 --json [FILE]        machine-readable output, to FILE or (no FILE, or '-') stdout
 -o/--output          the file or folder written;  --force  overwrite a foreign file
 """
@@ -36,6 +37,18 @@ def _json_file(text: str) -> str:
         raise argparse.ArgumentTypeError(f"{text!r} is a .brdf file; write --json after "
                                          "the input files, or --json OUT.json")
     return text
+
+
+def param_assignments(items) -> list[tuple[str, str]]:
+    """--param's ['n=25', ...] -> [('n', '25'), ...]; BrdfxError for a malformed item."""
+    out = []
+    for item in items or ():
+        name, sep, value = item.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise BrdfxError(f"--param {item!r}: expected NAME=VALUE")
+        out.append((name, value))
+    return out
 
 
 def add_json(p, what: str = "machine-readable output") -> None:
@@ -131,6 +144,9 @@ class Progress:
         self.stream = stream or sys.stderr
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.t0 = time.perf_counter()
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
 
     def stage(self, msg: str) -> None:
         self._write(f"[{time.perf_counter() - self.t0:5.1f}s] {msg}", final=True)

@@ -7,10 +7,12 @@ import numpy as np
 
 from .. import outputs
 from ..backends import open_program
+from ..brdf import frame
 from ..brdf import params as P
-from ..brdf.file import load_file
 from ..errors import BrdfxError
-from .common import add_backend, add_force, add_json, add_param, check_precision, finite
+from ..views import geometry
+from .common import (add_backend, add_force, add_json, add_param, check_precision, finite,
+                     param_assignments)
 
 
 def add_commands(sub) -> None:
@@ -21,7 +23,7 @@ def add_commands(sub) -> None:
                        "'plane' samples V over the plane of incidence as the polar "
                        "plot does (361 samples); 'hemisphere:N' takes N directions V "
                        "on a Fibonacci spiral over the upper hemisphere.")
-    p.add_argument("file", help="an analytic .brdf file")
+    p.add_argument("file", metavar="FILE", help="an analytic .brdf file")
     p.add_argument("--theta-in", type=finite, default=45.0, metavar="DEG",
                    help="incident polar angle in degrees (default 45)")
     p.add_argument("--phi-in", type=finite, default=45.0, metavar="DEG",
@@ -45,13 +47,10 @@ def add_commands(sub) -> None:
 
 def sample_directions(spec, theta_in, phi_in):
     """(L, V, angles): L is BRDF Explorer's incident direction; V per --samples."""
-    ti, pi = math.radians(theta_in), math.radians(phi_in)
-    L = np.array([math.sin(ti) * math.cos(pi), math.sin(ti) * math.sin(pi), math.cos(ti)])
-    if spec == "plane":
-        a = np.arange(361) * 0.5
-        y = np.radians(a - 90.0)
-        V = np.stack([np.sin(y) * math.cos(pi), np.sin(y) * math.sin(pi), np.cos(y)], -1)
-        return L, V, {"angle_deg": a}
+    L = frame.incident_direction(theta_in, phi_in)
+    if spec == "plane":            # the polar plot's plane of incidence (views/geometry)
+        return L, geometry.polar_view_directions(phi_in), {
+            "angle_deg": np.degrees(geometry.polar_angles())}
     kind, _, count = spec.partition(":")
     try:
         n = int(count)
@@ -79,8 +78,7 @@ def run_eval(args) -> int:
     if out is not None:
         outputs.resolve(out, args.force)
     brdf = open_program(args.file, args.backend)
-    bf = load_file(args.file)
-    params = P.settings_for([bf], P.parse_assignments(args.param))[0]
+    params = P.settings_for([brdf.file], param_assignments(args.param))[0]
     L, V, cols = sample_directions(args.samples, args.theta_in, args.phi_in)
     values = brdf.evaluate(L, V, params=params, precision=args.precision)
     names = list(cols)

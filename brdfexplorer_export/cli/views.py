@@ -13,7 +13,7 @@ from ..brdf.file import load_file
 from ..errors import BrdfxError
 from ..views import framing, geometry, plots
 from .common import (add_backend, add_force, add_param, check_precision, finite,
-                     positive)
+                     param_assignments, positive)
 
 
 # ---------------------------------------------------------------- shared options
@@ -121,7 +121,7 @@ def prepare(args):
         check_frame_options(args)
     out = args.output or f"{args.command_name}.png"
     plots.check_output(out, args.force)
-    assignments = P.parse_assignments(args.param)
+    assignments = param_assignments(args.param)
     loaded = load_programs(args.files, args.backend)
     settings = P.settings_for([bf for _, bf, _ in loaded], assignments)
     return out, loaded, settings

@@ -1,0 +1,56 @@
+"""The same answer every run: `brdfx select --n-range 1 256 --target llvmpipe --quick`
+five times gives one choice; the selection is a library call (no argparse); pow's
+spellings share one timed cost, and pow is 1.00 x pow."""
+import json
+
+import pytest
+
+from brdfexplorer_export import cli
+from brdfexplorer_export.analysis.variants import Variant
+from brdfexplorer_export.bench import choose, targets, timing
+
+
+@pytest.fixture(scope="module")
+def ctx(gl_context):
+    return gl_context   # conftest: skipped visibly without EGL, failure under REQUIRE_GL
+
+
+def test_select_from_python_without_argparse(ctx):
+    got = choose.select(1.0, 256.0, targets=targets.parse(["llvmpipe"]), quick=True,
+                        fitted=False)
+    assert isinstance(got, choose.Selection) and got.winner is not None
+    assert got.decided_by == "llvmpipe" and got.costs["llvmpipe"]["timed"] is True
+    by = {c.label: c for c in got.candidates}
+    # pruned before paying: a candidate outside the tolerance is never timed
+    assert all(not c.costs for c in got.candidates
+               if c.max_error is not None and c.max_error > got.tolerance)
+    # exp2(n log2 c) is pow after Mesa's lowering: the same outputs, one timed cost
+    assert by["exp2_log2"].extra["output_hash"] == by["blinn_phong"].extra["output_hash"]
+    assert by["exp2_log2"].costs["llvmpipe"]["same_code_as"] == "blinn_phong"
+    assert by["blinn_phong"].costs["llvmpipe"]["vs_pow"] == 1.0
+    # a tie at equal error goes to the simpler spelling, listed first
+    assert got.winner.label != "exp2_log2"
+    doc = got.as_json()
+    assert doc["variant"] == got.winner.variant.id and doc["targets"] == ["llvmpipe"]
+
+
+def test_five_runs_give_one_answer(ctx, tmp_path):
+    answers = set()
+    for i in range(5):
+        out = tmp_path / f"s{i}.json"
+        assert cli.main(["select", "--n-range", "1", "256", "--target", "llvmpipe",
+                         "--quick", "--json", str(out)]) == 0
+        answers.add(json.loads(out.read_text())["variant"])
+    assert len(answers) == 1, answers
+
+
+def test_pow_is_one_in_every_timing(ctx):
+    res, _ = timing.time_lobes(ctx, [Variant("blinn_phong"), Variant("schlick")],
+                               repeats=3, target_ms=2.0, groups=16, inner=1)
+    assert res["_pow"] is res["blinn_phong"] and res["blinn_phong"].cost_vs_pow == 1.0
+    assert res["blinn_phong"].cost_entry(res["_pow"].cost_ns)["vs_pow"] == 1.0
+    files, _ = timing.time_files(ctx, [Variant("blinn_phong")], repeats=3,
+                                 target_ms=2.0, groups=16, inner=1)
+    assert files["blinn_phong"].cost_vs_pow == 1.0
+    numpy = timing.time_numpy([Variant("schlick")], size=1 << 10, repeats=3)
+    assert numpy["_pow"].cost_vs_pow == 1.0
