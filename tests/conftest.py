@@ -12,7 +12,7 @@ def gl_context():
     try:
         return gl.context()
     except gl.GLUnavailable as exc:
-        if gl.gl_required():
+        if os.environ.get("BRDFX_REQUIRE_GL", "") not in ("", "0"):   # CI: fail, not skip
             pytest.fail(f"BRDFX_REQUIRE_GL is set but no GL context: {exc}")
         pytest.skip(f"no EGL/OpenGL context on this machine: {exc}")
 

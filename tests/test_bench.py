@@ -25,6 +25,16 @@ from brdfexplorer_export.bench import choose as sel
 from brdfexplorer_export.errors import BrdfxError
 
 
+def all_variants():
+    """Primary variants first, then the other deliveries (no duplicates)."""
+    seen, out = set(), []
+    for v in variants.primary_variants() + variants.delivery_variants():
+        if v.id not in seen:
+            seen.add(v.id)
+            out.append(v)
+    return out
+
+
 def _slow_glsl(m, d):
     """pow(c, n) plus a loop of 12 dependent transcendental operations (the loop result
     is folded into the value so the compiler cannot drop it)."""
@@ -58,7 +68,7 @@ def ctx(gl_context):
 # ---------------------------------------------------------------- timing method
 
 def test_registry_iteration_picks_up_a_new_method(with_slow_method):
-    ids = [v.id for v in variants.all_variants()]
+    ids = [v.id for v in all_variants()]
     assert "slow_pow" in ids
     assert [m.name for m in lobes.METHODS if m.name in ids or any(
         i.startswith(m.name + "/") for i in ids)] == [m.name for m in lobes.METHODS]
@@ -302,6 +312,11 @@ def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
         for r in e["errors"]:
             assert {"n", "precision", "epicenter_max_rel", "lobe_max_abs", "rms"} <= set(r)
     prim = {e["name"]: e for e in data["methods"] if e["primary"]}
+    # "x pow" means one thing: blinn_phong's own cost in the same rounds, so pow is 1.00
+    pow_ = prim["blinn_phong"]
+    assert pow_["cost_vs_pow"] == pow_["file_cost_vs_pow"] == 1.0
+    assert pow_["costs"]["llvmpipe"]["vs_pow"] == 1.0
+    assert data["method"]["pow_cost_ns"] == pow_["cost_ns"]
     ns = {r["n"] for r in prim["paper_combined"]["errors"]}
     assert {1.0, 10.0, 25.0, 100.0, 256.0, 1000.0, 1e4} <= ns
     for name in ("pareto.png", "stability.png", "monomial.png", "stability.txt",
@@ -343,7 +358,7 @@ def test_bench_skips_a_method_that_does_not_compile(ctx, small_registry, monkeyp
     monkeypatch.setattr(lobes, "METHODS", lobes.METHODS + (broken,))
     monkeypatch.setattr(lobes, "BY_NAME", {**lobes.BY_NAME, "broken": broken})
     failed = __import__("brdfexplorer_export.bench.runs", fromlist=["x"]).preflight(
-        variants.all_variants(), "llvmpipe")
+        all_variants(), "llvmpipe")
     assert list(failed) == ["broken"] and "undefined_thing" in failed["broken"]
 
 

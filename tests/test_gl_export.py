@@ -66,7 +66,7 @@ def test_defaults_return_exactly_vec3_of_the_lobe(gl_context, name):
 
 
 def test_blinn_and_phong_arguments(gl_context):
-    prog = gl.compile_file(ROOT / "brdfs" / "blinn_phong.brdf")
+    prog = gl.GLProgram(load_file(ROOT / "brdfs" / "blinn_phong.brdf"))
     L, V = directions(400, seed=5)
     n = 37.5
     H = (L + V) / np.linalg.norm(L + V, axis=1, keepdims=True)
@@ -80,7 +80,7 @@ def test_blinn_and_phong_arguments(gl_context):
 
 
 def test_compare_file_error_channels(gl_context):
-    prog = gl.compile_file(ROOT / "brdfs" / "compare.brdf")
+    prog = gl.GLProgram(load_file(ROOT / "brdfs" / "compare.brdf"))
     L, V = directions(400, seed=7)
     params = {"n": 25.0, "divide_by_NdotL": False, "error_channels": True}
     rgb = prog.evaluate(L, V, params=params)

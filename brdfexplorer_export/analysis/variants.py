@@ -122,7 +122,7 @@ class Variant:
 
 def modes_of(m: lobes.Method) -> tuple[str, ...]:
     """The coefficient deliveries a registry method supports (all, unless it says)."""
-    return tuple(getattr(m, "modes", lobes.MODES))
+    return tuple(m.modes)
 
 
 def delivery(m: lobes.Method, mode: str, *, form: str = "stable", n: float = LITERAL_N,
@@ -170,14 +170,4 @@ def delivery_variants(table_range=WIDE, literal_n: float = LITERAL_N,
                 if mode in modes_of(m):
                     out.append(Variant(m.name, delivery(m, mode, form=form, n=literal_n,
                                                         table_range=table_range)))
-    return out
-
-
-def all_variants() -> list[Variant]:
-    """Primary variants first, then the other deliveries (no duplicates)."""
-    seen, out = set(), []
-    for v in primary_variants() + delivery_variants():
-        if v.id not in seen:
-            seen.add(v.id)
-            out.append(v)
     return out

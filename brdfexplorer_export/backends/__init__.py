@@ -1,6 +1,8 @@
-"""One door to running a .brdf file: the NumPy GLSL evaluator or a real GLSL compiler.
+"""Running a .brdf file: the NumPy GLSL evaluator or a real GLSL compiler (gl.py, the
+one GL door); isa/ counts GPU compilers' instructions.
 
-Both backends return an object with `.parameters` (brdf.file.Parameter list, file
+Both backends return an object with `.file` (the loaded brdf.file.BrdfFile: the file
+is read once and travels with its program), `.parameters` (its Parameter list, file
 order) and `.evaluate(L, V, N, X, Y, params=None, precision="float32")` -> (..., 3).
 Views, checks and error tables call open_brdf() so they can run on either; a backend
 that is not available here is a BrdfxError naming the file (exit status 2), never a

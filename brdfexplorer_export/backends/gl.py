@@ -12,12 +12,11 @@ programs; compile errors are mapped back to lines of the .brdf file.
 from __future__ import annotations
 
 import functools
-import os
 import re
 
 import numpy as np
 
-from ..brdf.file import BrdfFile, load_file
+from ..brdf.file import BrdfFile
 from ..errors import BrdfxError
 
 LOCAL_SIZE = 64
@@ -230,16 +229,6 @@ class GLProgram:
         data = np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
         out = run(context(), self.shader, count, [data], 3, self.uniforms(params))
         return out.reshape(*shape, 3)
-
-
-def compile_file(path_or_file) -> GLProgram:
-    bf = path_or_file if isinstance(path_or_file, BrdfFile) else load_file(path_or_file)
-    return GLProgram(bf)
-
-
-def gl_required() -> bool:
-    """CI sets BRDFX_REQUIRE_GL=1 so that a missing GL context fails instead of skipping."""
-    return os.environ.get("BRDFX_REQUIRE_GL", "") not in ("", "0")
 
 
 # ---------------------------------------------------------------- a lobe alone

@@ -77,7 +77,7 @@ def preflight(vs: list[variants.Variant], target: str) -> dict[str, str]:
                 timing.lobe_program(ctx, v.id, src, v.function_name)
             else:
                 accuracy.NumpyLobe.probe(src, v.function_name)
-        except (BrdfxError, ValueError, KeyError, ImportError) as exc:
+        except (BrdfxError, ValueError, KeyError, ImportError) as exc:   # reported: "failed"
             failed[v.id] = " ".join(str(exc).split())[:200]
     return failed
 

@@ -162,7 +162,7 @@ class Progress:
             else:
                 self.stream.write(text + "\n")
             self.stream.flush()
-        except (OSError, ValueError):
+        except (OSError, ValueError):   # stderr closed or gone: progress is not output
             pass
 
     def done(self):

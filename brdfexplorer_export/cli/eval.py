@@ -54,7 +54,7 @@ def sample_directions(spec, theta_in, phi_in):
     kind, _, count = spec.partition(":")
     try:
         n = int(count)
-    except ValueError:
+    except ValueError:            # not a count: refused below, with the accepted forms
         n = 0
     if kind != "hemisphere" or n < 1 or n > 10 ** 7:
         raise BrdfxError(f"--samples must be 'plane' or 'hemisphere:N' with 1 <= N <= 10^7, "

@@ -5,7 +5,7 @@ from .. import lobes, outputs
 from ..backends import isa
 from ..bench import targets
 from ..errors import BrdfxError
-from .common import add_force, add_json, add_targets, write_json
+from .common import Progress, add_force, add_json, add_targets, write_json
 
 
 def add_commands(sub) -> None:
@@ -58,7 +58,12 @@ def run_isa(args) -> int:
         outputs.resolve(args.json, args.force)
     jobs = jobs_of(args)
     chosen = targets.parse(args.target, allowed=targets.GPU + (targets.ALL,))
-    per_target = [isa.isa_costs(jobs, t) for t in chosen]
+    progress = Progress()
+    per_target = []
+    for t in chosen:
+        progress.stage(f"counting {len(jobs)} on {t} ({targets.compiler(t)})")
+        per_target.append(isa.isa_costs(jobs, t))
+    progress.done()
     if args.json:
         docs = [json_of(t, reports, args.asm) for t, reports in zip(chosen, per_target)]
         write_json(docs[0] if len(docs) == 1 else {"targets": docs}, args.json,
