@@ -95,7 +95,7 @@ def test_custom_export_options(tmp_path):
 
 
 @pytest.mark.parametrize("args,match", [
-    (["export", "--method", "nope"], "invalid choice"),
+    (["export", "--method", "nope"], "unknown method 'nope'"),
     (["export", "--method", "schlick", "--n-range", "5", "2"], "bad n range"),
     (["export", "--method", "paper_cubic", "--n-range", "0.5", "2"], "start at 1"),
     (["export", "--method", "paper_cubic", "--n-range", "1.5", "20"], "integer n bounds"),
@@ -110,6 +110,13 @@ def test_bad_options_one_line_exit_2(args, match):
     assert r.returncode == 2, r.stdout + r.stderr
     assert match in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 or "usage:" in r.stderr
+
+
+def test_fitted_members_export_like_registry_methods(tmp_path):
+    assert cli.main(["export", "--method", "fit_sq_d3_k3", "--coefficients", "literal",
+                     "--n", "1000", "-o", str(tmp_path)]) == 0
+    bf = load_file(tmp_path / "fit_sq_d3_k3_literal_n1000.brdf")
+    assert "fit_sq_d3_k3" in bf.shader and "n: fixed at 1000" in bf.comments
 
 
 def test_demo_writes_what_it_promises_and_its_summary_is_the_json(tmp_path):
@@ -154,3 +161,11 @@ def test_demo_writes_what_it_promises_and_its_summary_is_the_json(tmp_path):
             c = e["costs"][t]
             assert f"{c['cycles']:g} / {c['vs_pow']:.2f}" in rows[0], (rows[0], t)
     assert "186.014264" in r.stdout            # a of the cubic at n = 25, from closed_forms
+    # "x pow" has one meaning: pow (blinn_phong) is 1.00 in every table and the JSON
+    pow_ = next(e for e in bench["methods"] if e["id"] == "blinn_phong")
+    assert pow_["cost_vs_pow"] == pow_["file_cost_vs_pow"] == 1.0
+    assert all(c["vs_pow"] == 1.0 for c in pow_["costs"].values())
+    assert not [ln for ln in tail if ln.startswith("blinn_phong ") and "1.00" not in ln]
+    # it says what it is doing from the start, and its elapsed time at the end
+    assert r.stderr.splitlines()[0].endswith(f"brdfx demo: 5 steps into {out}")
+    assert re.search(r"brdfx demo: done in \d+ s$", r.stderr.strip().splitlines()[-1])

@@ -66,8 +66,8 @@ def run_demo(args) -> int:
                            f"{DEMO_SAYS.get(func, DEMO_SAYS.get(module, module))}")
             step = getattr(importlib.import_module(f".{module}", __package__), func)
             lines += step(out, args, plan)
-    lines.append(f"brdfx demo: done in {progress.elapsed():.0f} s")
     print("\n".join(lines))
+    progress.stage(f"brdfx demo: done in {progress.elapsed():.0f} s")
     return 0
 
 
