@@ -17,9 +17,9 @@ if command -v nvidia-smi >/dev/null; then
     sm="sm_${cap}"
 fi
 python - <<'PY'
-from brdfexplorer_export.bench import timing
+from brdfexplorer_export.backends import gl
 try:
-    print("GPU context:", timing.renderer_of(timing.device_context("gpu")))
+    print("GPU context:", gl.renderer(gl.device("gpu")))
 except Exception as exc:
     raise SystemExit(f"no GPU EGL device: {exc}")
 PY
