@@ -54,3 +54,28 @@ def test_pow_is_one_in_every_timing(ctx):
     assert files["blinn_phong"].cost_vs_pow == 1.0
     numpy = timing.time_numpy([Variant("schlick")], size=1 << 10, repeats=3)
     assert numpy["_pow"].cost_vs_pow == 1.0
+
+
+def test_the_bench_recommendation_gives_pow_spellings_one_timed_cost():
+    """recommend (the demo's conclusion): exp2_log2 with blinn_phong's float32 errors on
+    Mesa is blinn_phong's code after lowering; a noisy 0.90 cannot make it win."""
+    from brdfexplorer_export.bench import charts, recommend
+    ns = [1.0, 10.0, 100.0]
+
+    def entry(name, cost, err):
+        rows = [{"n": n, "precision": "float32", "lobe_max_abs": err, "nonfinite": 0}
+                for n in ns]
+        return {"id": name, "mode": None, "cost_spread_ns": 0.01, "errors": rows,
+                "costs": {"llvmpipe": {"vs_pow": cost, "tie": 0.01, "timed": True}}}
+    res = {"method": {"n_grid": ns},
+           "methods": [entry("blinn_phong", 1.0, 2e-5), entry("exp2_log2", 0.9, 2e-5),
+                       entry("schlick", 0.1, 0.2)]}
+    target = charts.measured_targets({"targets": ["llvmpipe"]})[0]
+    _, winners = recommend.recommend(res, [target], lo=1.0, hi=100.0)
+    assert winners == {"llvmpipe": "blinn_phong"}
+    # counted targets are deterministic: there the figures stand as counted
+    res["methods"][1]["costs"] = {"gfx1100": {"vs_pow": 0.9, "tie": 0.01}}
+    res["methods"][0]["costs"] = {"gfx1100": {"vs_pow": 1.0, "tie": 0.01}}
+    counted = charts.measured_targets({"targets": ["gfx1100"]})[0]
+    _, winners = recommend.recommend(res, [counted], lo=1.0, hi=100.0)
+    assert winners == {"gfx1100": "exp2_log2"}

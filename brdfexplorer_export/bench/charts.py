@@ -10,6 +10,7 @@ from typing import Callable
 import numpy as np
 
 from ..analysis.variants import SCORE_N
+from . import targets
 
 N_CLASSES = (("low n <= 10", 0.0, 10.0), ("mid 10 < n < 256", 10.0 + 1e-9, 256.0 - 1e-9),
              ("high n >= 256", 256.0, math.inf))
@@ -33,7 +34,7 @@ def measured_targets(res: dict) -> list[Target]:
         return lambda e: (e.get("costs", {}).get(name) or {}).get("vs_pow")
     out = []
     for name in res.get("targets") or [res.get("target", "llvmpipe")]:
-        timed = name in ("llvmpipe", "gpu", "numpy")
+        timed = targets.is_timed(name)
         out.append(Target(name, "x pow, " + ("timed per lobe evaluation, baseline "
                                              "subtracted" if timed else
                                              "counted from the compiler (modelled cycles)"),

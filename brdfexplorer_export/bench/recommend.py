@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+from . import targets
 from .choose import DEFAULT_TOLERANCE, Candidate, choose
 from ..analysis.variants import SCORE_N
 
@@ -28,12 +29,19 @@ def _worst(entry, ns, metric):
 POW = "blinn_phong"        # exact pow(c, n): costs are relative to it on each target
 
 
+def _f32_rows(entry) -> tuple:
+    return tuple(sorted((r["n"], tuple(r.get(k) for k in sorted(r) if k != "n"))
+                        for r in entry["errors"] if r["precision"] == "float32"))
+
+
 def candidates(entries, target, ns, metric, literal: bool) -> list[Candidate]:
     """The bench entries that serve the case, as choose.Candidates whose one cost is
     the target's, relative to pow's there (its resolution: the entry's own "tie", or
     its timing spread)."""
     pow_entry = next((e for e in entries if e["id"] == POW), None)
     pow_cost = target.cost(pow_entry) if pow_entry else None
+    timed = targets.is_timed(target.name)
+    first: dict = {}          # float32 errors -> the first entry that has them
     out = []
     for e in entries:
         # a fixed n can use literal coefficients or a method with none (pow itself)
@@ -41,11 +49,15 @@ def candidates(entries, target, ns, metric, literal: bool) -> list[Candidate]:
                 (literal and e.get("mode") not in ("literal", None)):
             continue
         err, at = _worst(e, ns, metric)
-        cost = target.cost(e)
+        # one code, one cost: on a timed target, entries whose float32 errors on Mesa are
+        # identical at every n (pow's spellings after Mesa's lowering) share the timing
+        # of the first (the registry's order), so noise cannot choose between them
+        same = first.setdefault(_f32_rows(e), e) if timed else e
+        cost = target.cost(same)
         if err is None or cost is None or not pow_cost:
             continue
-        known = (e.get("costs") or {}).get(target.name) or {}
-        tie = known.get("tie", (e.get("cost_spread_ns") or 0.0) / pow_cost)
+        known = (same.get("costs") or {}).get(target.name) or {}
+        tie = known.get("tie", (same.get("cost_spread_ns") or 0.0) / pow_cost)
         out.append(Candidate(None, e["id"], cost_vs_pow=cost / pow_cost, max_error=err,
                              worst_n=at, costs={target.name: {"vs_pow": cost / pow_cost,
                                                               "tie": tie}}))
