@@ -116,7 +116,7 @@ def test_fitted_members_export_like_registry_methods(tmp_path):
     assert cli.main(["export", "--method", "fit_sq_d3_k3", "--coefficients", "literal",
                      "--n", "1000", "-o", str(tmp_path)]) == 0
     bf = load_file(tmp_path / "fit_sq_d3_k3_literal_n1000.brdf")
-    assert "fit_sq_d3_k3" in bf.shader and "n: fixed at 1000" in bf.comments
+    assert "fit_sq_d3_k3" in bf.shader and "n: fixed at 1000.0" in bf.comments
 
 
 def test_demo_writes_what_it_promises_and_its_summary_is_the_json(tmp_path):

@@ -67,6 +67,7 @@ def kind_of(ctx) -> str:
 
 
 _OTHER: dict[str, object] = {}
+_WHY: dict[str, str] = {}
 
 
 def device(kind: str = "llvmpipe"):
@@ -82,19 +83,22 @@ def device(kind: str = "llvmpipe"):
     if kind_of(ctx) == kind:
         return ctx
     if kind not in _OTHER:
-        _OTHER[kind] = None
+        _OTHER[kind], tried = None, []
         for index in range(8):
             try:
                 other = _standalone(device_index=index)
-            except GLUnavailable:   # no device at this index: the list has ended
-                break
+            except GLUnavailable as exc:   # kept for the message; the next may serve
+                tried.append(f"device {index}: {exc}")
+                continue
             if kind_of(other) == kind:
                 _OTHER[kind] = other
                 break
+            tried.append(f"device {index}: {other.info['GL_RENDERER']}")
             other.release()
+        _WHY[kind] = "; ".join(tried[:2])
     if _OTHER[kind] is None:
         raise BrdfxError(f"{kind}: no such EGL device here (the default context is "
-                         f"{ctx.info['GL_RENDERER']})")
+                         f"{ctx.info['GL_RENDERER']}; {_WHY[kind]})")
     _OTHER[kind].__enter__()
     return _OTHER[kind]
 
@@ -141,6 +145,7 @@ def run(ctx, shader, count: int, inputs=(), out_per_item: int = 1,
     """Dispatch shader over count items: inputs (float32 arrays) bound to storage
     buffers 0, 1, ..., the output (count x out_per_item float32) to the next binding,
     `brdfx_count` set to count. Returns the output, shape (count, out_per_item)."""
+    ctx.__enter__()   # current: another context (device(), context()) may be since
     bufs = [ctx.buffer(np.ascontiguousarray(a, dtype=np.float32).tobytes())
             for a in inputs]
     out = ctx.buffer(reserve=max(count * out_per_item, 1) * 4)

@@ -289,18 +289,19 @@ def measure_costs(candidates: list[Candidate], ctx, targets, *, quick: bool = Fa
     on ctx when it is the target's device) for llvmpipe, gpu and numpy (the lobe
     alone), counted (bench/counted.py, in the regime) for opcount (the lobe alone) and
     the GPU compiler targets: the lobe alone, or with whole_files each candidate's whole
-    exported file. On a timed target candidates of the same output hash
-    (measure_errors) share the cost of the first of them."""
+    exported file. On the timed target whose device ran the errors (ctx), candidates of
+    the same output hash (measure_errors) share the cost of the first of them."""
     from . import counted
     live = [c for c in candidates if c.variant is not None]
     if not live:
         return
     stage = getattr(progress, "stage", progress)
-    first: dict[str, Candidate] = {}
-    for c in live:
-        first.setdefault(c.extra.get("output_hash") or c.label, c)
     for target in targets:
         if targets_mod.is_timed(target):
+            same = ctx is not None and gl.kind_of(ctx) == target
+            first: dict[str, Candidate] = {}
+            for c in live:
+                first.setdefault((same and c.extra.get("output_hash")) or c.label, c)
             reps = list(first.values())
             if stage:
                 stage(f"timing {len(reps)} of {len(live)} candidates on {target} "
@@ -309,7 +310,7 @@ def measure_costs(candidates: list[Candidate], ctx, targets, *, quick: bool = Fa
                                progress)
             pow_ns = timings["_pow"].cost_ns
             for c in live:
-                rep = first[c.extra.get("output_hash") or c.label]
+                rep = first[(same and c.extra.get("output_hash")) or c.label]
                 t = timings[rep.variant.id]
                 c.costs[target] = t.cost_entry(pow_ns)
                 if rep is not c:

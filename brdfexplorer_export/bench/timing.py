@@ -228,6 +228,7 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
     if clock not in CLOCKS:
         raise ValueError(f"unknown clock {clock!r}")
     count = groups * LOCAL_SIZE
+    ctx.__enter__()   # current: another context (gl.device, gl.context) may be since
     buf = ctx.buffer(reserve=count * 4)
     try:
         if iters is None:
