@@ -14,12 +14,14 @@ The method (every choice is there to measure throughput, not a compiler's clever
 - the same harness with an *empty lobe* (`return c;`) is timed in the same rounds and
   subtracted, so the cost is that of the lobe alone (`cost_ns`, per evaluation);
 - one warm-up dispatch per program (the JIT compiles there), then `repeats` rounds in
-  which every program, `pow(c, n)` and the empty lobe run side by side, round-robin
+  which every program, pow and the empty lobe run side by side, round-robin
   (odd rounds in reverse order); in a round each program keeps the fastest of `inner`
   back-to-back dispatches (interference from other work only ever adds time);
   costs are medians over rounds of (program - empty lobe) in the same round, and
   `cost_vs_pow` is the median over rounds of cost / cost of pow in that round: ratios
   measured in one run, robust to a machine that other work slows down and speeds up.
+  pow is `blinn_phong`'s own program (its exported file at the file level), so
+  blinn_phong is exactly 1.00 x pow and "x pow" means one thing everywhere.
 
 Two levels: the lobe function alone, f(c, n), and each exported .brdf whole (its
 BRDF(L, V, N, X, Y) over hemisphere samples, the file's uniforms at their defaults and
