@@ -42,8 +42,8 @@ def format_cost_table(res: dict) -> str:
              else "wall time")
     lines = [f"cost on {res['renderer']} (target {res['target']}): ns per evaluation "
              f"({clock}), empty-harness baseline subtracted, median of {m['repeats']} "
-             f"rounds; +- = interquartile range; x pow = ratio to pow(c, n) in the same "
-             f"rounds (pow: {_fmt(m['pow_cost_ns'], '.3f')} ns lobe, "
+             f"rounds; +- = interquartile range; x pow = ratio to pow (blinn_phong's own "
+             f"program and file) in the same rounds (pow: {_fmt(m['pow_cost_ns'], '.3f')} ns lobe, "
              f"{_fmt(m['file_pow_cost_ns'], '.3f')} ns whole file)",
              f"{'variant':36s} {'lobe ns':>8s} {'+-':>6s} {'x pow':>6s} {'file ns':>8s} "
              f"{'x pow':>6s}  {'static ops of the lobe (opcount)':34s} coefficients"]
