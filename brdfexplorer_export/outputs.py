@@ -45,7 +45,7 @@ import sys
 
 import numpy as np
 
-from . import __version__
+from .version import __version__
 from .errors import BrdfxError
 
 MARK = "brdfexplorer_export"

@@ -14,14 +14,25 @@ import numpy as np
 import pytest
 
 from brdfexplorer_export.analysis import accuracy
+from brdfexplorer_export.backends import gl
 from brdfexplorer_export.bench import timing
 from brdfexplorer_export import cli
 from brdfexplorer_export import lobes
 from brdfexplorer_export.lobes import closed_forms
 from brdfexplorer_export.analysis import stability
-from brdfexplorer_export.bench import variants
+from brdfexplorer_export.analysis import variants
 from brdfexplorer_export.bench import choose as sel
 from brdfexplorer_export.errors import BrdfxError
+
+
+def all_variants():
+    """Primary variants first, then the other deliveries (no duplicates)."""
+    seen, out = set(), []
+    for v in variants.primary_variants() + variants.delivery_variants():
+        if v.id not in seen:
+            seen.add(v.id)
+            out.append(v)
+    return out
 
 
 def _slow_glsl(m, d):
@@ -57,7 +68,7 @@ def ctx(gl_context):
 # ---------------------------------------------------------------- timing method
 
 def test_registry_iteration_picks_up_a_new_method(with_slow_method):
-    ids = [v.id for v in variants.all_variants()]
+    ids = [v.id for v in all_variants()]
     assert "slow_pow" in ids
     assert [m.name for m in lobes.METHODS if m.name in ids or any(
         i.startswith(m.name + "/") for i in ids)] == [m.name for m in lobes.METHODS]
@@ -69,7 +80,7 @@ def test_baseline_is_subtracted_and_slow_method_measures_slower(ctx, with_slow_m
     res, iters = timing.time_lobes(ctx, [slow], repeats=5, target_ms=6.0, groups=64)
     # the same again with an empty-lobe copy measured side by side
     empty = timing.lobe_program(ctx, "_empty", timing.EMPTY_LOBE, "brdfx_empty")
-    pow_prog = timing.lobe_program(ctx, "_pow", timing.POW_LOBE, "brdfx_pow")
+    pow_prog = timing.lobe_program(ctx, "_pow", timing.POW.glsl(), timing.POW.function_name)
     res2 = timing.time_programs(ctx, [empty_copy], empty, pow_prog, groups=64, iters=iters,
                                repeats=5)
     evals = 64 * timing.LOCAL_SIZE * iters
@@ -206,15 +217,22 @@ def test_select_picks_the_cheapest_within_tolerance():
 
 def test_select_judges_by_the_worst_target_and_ties_go_to_accuracy():
     # spherical_gaussian is cheapest on llvmpipe but the dearest on sm_90: the worst
-    # target decides, so exp2_log2 wins (0.95 on its worst target, gfx-like)
+    # target decides, so exp2_log2 wins (0.85 on its worst target, gfx-like)
     costs = {"llvmpipe": {"blinn_phong": (1.0, 0.01), "schlick": (0.1, 0.01),
-                          "spherical_gaussian": (0.3, 0.01), "exp2_log2": (0.9, 0.01)},
+                          "spherical_gaussian": (0.3, 0.01), "exp2_log2": (0.8, 0.01)},
              "sm_90": {"blinn_phong": (1.0, 0.06), "schlick": (0.5, 0.06),
-                       "spherical_gaussian": (2.0, 0.06), "exp2_log2": (0.95, 0.06)}}
+                       "spherical_gaussian": (2.0, 0.06), "exp2_log2": (0.85, 0.06)}}
     c = _cands(costs)
     w = sel.choose(c, 2e-3)
-    assert w.label == "exp2_log2" and w.worst == (0.95, "sm_90")
+    assert w.label == "exp2_log2" and w.worst == (0.85, "sm_90")
     assert "selected" in w.reason and "sm_90" in w.reason
+    # a tie at equal error goes to the simpler method: blinn_phong, the first of pow's
+    # spellings in the registry's order, whichever of the two measured cheaper
+    costs["sm_90"]["exp2_log2"] = (0.95, 0.06)
+    c = _cands(costs)
+    w = sel.choose(c, 2e-3)
+    assert w.label == "blinn_phong" and "simpler" in w.reason
+    assert "as accurate and simpler" in {x.label: x for x in c}["exp2_log2"].reason
     # within one resolution step of the cheapest, the more accurate one wins
     costs["sm_90"]["exp2_log2"] = (0.99, 0.06)
     costs["llvmpipe"]["exp2_log2"] = (0.9, 0.01)
@@ -281,8 +299,8 @@ def small_registry(monkeypatch):
 def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
     out = tmp_path / "b"
     js = tmp_path / "r.json"
-    assert cli.main(["bench", "--quick", "--repeats", "3", "-o", str(out),
-                     "--json", str(js)]) == 0
+    assert cli.main(["bench", "--quick", "--repeats", "3", "--target", "llvmpipe",
+                     "-o", str(out), "--json", str(js)]) == 0
     printed = capsys.readouterr().out
     assert "x pow" in printed and "n=10000" in printed
     data = json.loads(js.read_text())
@@ -294,6 +312,11 @@ def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
         for r in e["errors"]:
             assert {"n", "precision", "epicenter_max_rel", "lobe_max_abs", "rms"} <= set(r)
     prim = {e["name"]: e for e in data["methods"] if e["primary"]}
+    # "x pow" means one thing: blinn_phong's own cost in the same rounds, so pow is 1.00
+    pow_ = prim["blinn_phong"]
+    assert pow_["cost_vs_pow"] == pow_["file_cost_vs_pow"] == 1.0
+    assert pow_["costs"]["llvmpipe"]["vs_pow"] == 1.0
+    assert data["method"]["pow_cost_ns"] == pow_["cost_ns"]
     ns = {r["n"] for r in prim["paper_combined"]["errors"]}
     assert {1.0, 10.0, 25.0, 100.0, 256.0, 1000.0, 1e4} <= ns
     for name in ("pareto.png", "stability.png", "monomial.png", "stability.txt",
@@ -301,13 +324,13 @@ def test_bench_cli_json_and_files(ctx, small_registry, tmp_path, capsys):
         assert (out / name).stat().st_size > 0
     # a second run may overwrite its own files; a foreign file is refused
     (out / "pareto.png").write_text("not ours")
-    assert cli.main(["bench", "--quick", "-o", str(out)]) == 2
+    assert cli.main(["bench", "--quick", "--target", "llvmpipe", "-o", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
     assert (out / "pareto.png").read_text() == "not ours"
 
 
 def test_bench_gpu_backend_refused_cleanly_without_gpu(ctx, tmp_path, capsys):
-    if not timing.is_software(ctx.info["GL_RENDERER"]):
+    if not gl.is_software(ctx.info["GL_RENDERER"]):
         pytest.skip("a GPU is present")
     assert cli.main(["bench", "--target", "gpu", "-o", str(tmp_path)]) == 2
     assert "gpu" in capsys.readouterr().err
@@ -335,7 +358,7 @@ def test_bench_skips_a_method_that_does_not_compile(ctx, small_registry, monkeyp
     monkeypatch.setattr(lobes, "METHODS", lobes.METHODS + (broken,))
     monkeypatch.setattr(lobes, "BY_NAME", {**lobes.BY_NAME, "broken": broken})
     failed = __import__("brdfexplorer_export.bench.runs", fromlist=["x"]).preflight(
-        variants.all_variants(), "llvmpipe")
+        all_variants(), "llvmpipe")
     assert list(failed) == ["broken"] and "undefined_thing" in failed["broken"]
 
 

@@ -40,9 +40,8 @@ import numpy as np
 from ..lobes import closed_forms
 from .. import lobes
 from . import references
-from ..views import geometry
+from ..brdf import frame
 from ..brdf import params as P
-from ..brdf.file import load_file
 from ..backends import BackendUnavailable, open_program
 from ..errors import BrdfxError
 
@@ -68,7 +67,7 @@ def hemisphere_directions() -> np.ndarray:
     th = np.radians(THETAS_DEG[1:])
     ph = np.arange(PHI_COUNT) * (2 * np.pi / PHI_COUNT)
     tt, pp = np.meshgrid(th, ph, indexing="ij")
-    d = geometry.direction(tt, pp).reshape(-1, 3)
+    d = frame.direction(tt, pp).reshape(-1, 3)
     return np.concatenate([[[0.0, 0.0, 1.0]], d])
 
 
@@ -211,7 +210,7 @@ def albedo_quadrature(na: int, nb: int):
     beta = (np.arange(nb) + 0.5) * (2 * np.pi / nb)
     aa, bb = np.meshgrid(alpha, beta, indexing="ij")
     w = (np.sin(aa) * dalpha[:, None] * (2 * np.pi / nb)).ravel()
-    return geometry.direction(aa, bb).reshape(-1, 3), w
+    return frame.direction(aa, bb).reshape(-1, 3), w
 
 
 def albedo(prog, s, thetas_deg=ALBEDO_THETAS_DEG, res=ALBEDO_RES):
@@ -225,8 +224,8 @@ def _albedo(prog, s, thetas_deg, res):
     coarse = albedo_quadrature(res[0] // 2, res[1] // 2)
     Ls, Vs, spans = [], [], []
     for th in thetas_deg:
-        L = geometry.incident_direction(th, ALBEDO_PHI_DEG)
-        R = rotation_to(geometry.mirror_direction(L))
+        L = frame.incident_direction(th, ALBEDO_PHI_DEG)
+        R = rotation_to(frame.mirror_direction(L))
         for local, _ in (fine, coarse):
             V = local @ R.T
             Ls.append(np.broadcast_to(L, V.shape))
@@ -382,28 +381,28 @@ def file_mode(bf, mode: str = "auto") -> tuple[str, str]:
     return "brdf", "auto: no lobe method named in the header"
 
 
-def run_checks(path, pinned_text=(), backend="numpy", seed=0, *, mode="auto",
+def run_checks(path, assignments=(), backend="numpy", seed=0, *, mode="auto",
                only=(), skip=(), strict=False) -> dict:
-    """The report dict of `brdfx check --json`. A file that fails to load or compile is
-    a failed 'load' finding; an unreadable path, a bad --param, --only/--skip/--mode or
-    a backend that is not available here raise BrdfxError (exit status 2)."""
+    """The report dict of `brdfx check --json`, the parameters pinned by assignments
+    ((name, value text) pairs, brdf/params.py). A file that fails to load or compile is
+    a failed 'load' finding; an unreadable path, a bad setting, only/skip/mode or a
+    backend that is not available here raise BrdfxError (exit status 2)."""
     if not os.path.isfile(path):
         raise BrdfxError("no such file", path)
     wanted = selected_checks(only, skip)
-    assignments = P.parse_assignments(pinned_text)
     findings = []
     head = {"file": path, "backend": backend, "strict": bool(strict)}
     try:
-        bf = load_file(path)
-    except BrdfxError as exc:
-        return {**_load_failed(path, backend, exc), "strict": bool(strict)}
-    pinned = P.settings_for([bf], assignments)[0] if assignments else {}
-    try:
-        prog = open_program(path, backend)
-        prog.evaluate([0, 0, 1], [0, 0, 1], params=pinned or None)
+        prog = open_program(path, backend)        # the file, read once, travels with it
     except BackendUnavailable:
         raise
-    except BrdfxError as exc:
+    except BrdfxError as exc:                     # does not load or compile: a finding
+        return {**_load_failed(path, backend, exc), "strict": bool(strict)}
+    bf = prog.file
+    pinned = P.settings_for([bf], assignments)[0] if assignments else {}
+    try:
+        prog.evaluate([0, 0, 1], [0, 0, 1], params=pinned or None)
+    except BrdfxError as exc:                     # fails on first evaluation: a finding
         return {**_load_failed(path, backend, exc), "strict": bool(strict)}
     kind, why = file_mode(bf, mode)
     skipped = {c: "not selected (--only/--skip)" for c in CHECKS if c not in wanted}

@@ -15,7 +15,7 @@ import importlib
 import sys
 import warnings
 
-from .. import __version__
+from ..version import __version__
 from ..errors import BrdfxError
 
 COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view",
@@ -62,7 +62,7 @@ CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line and exit status 2, like every input error
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"brdfx: error: {message}\n")
 
 
 def _command_of(argv) -> str | None:
@@ -105,12 +105,18 @@ def build_parser(argv=None, full: bool = True) -> argparse.ArgumentParser:
     return parser
 
 
+DEMO_SAYS = {"export": "exporting the .brdf files", "demo_figures": "drawing the figures",
+             "demo_claims": "checking the paper's claims", "view": "writing the web view",
+             "bench": "the quick bench (timing on llvmpipe, counts, errors, stability)"}
+
+
 def run_demo(args) -> int:
     import os
-    import time
     from .. import outputs
-    t0 = time.perf_counter()
+    from .common import Progress
     out = args.output
+    progress = Progress()
+    progress.stage(f"brdfx demo: {len(DEMO_STEPS)} steps into {os.path.abspath(out)}")
     steps = [(importlib.import_module(f".{module}", __package__), func, files)
              for module, func, files in DEMO_STEPS]
     with outputs.Plan(args.force) as plan:
@@ -118,15 +124,18 @@ def run_demo(args) -> int:
             plan.folder(os.path.dirname(path))   # every path checked before any work
             plan.check(path)
         lines = [f"brdfx demo {__version__}: output in {os.path.abspath(out)}"]
-        for module, func, _ in steps:
+        for i, (module, func, _) in enumerate(steps):
+            name = module.__name__.rsplit(".", 1)[-1]
+            progress.stage(f"step {i + 1}/{len(steps)}: "
+                           f"{DEMO_SAYS.get(func, DEMO_SAYS.get(name, name))}")
             lines += getattr(module, func)(out, args, plan)
-    lines.append(f"brdfx demo: done in {time.perf_counter() - t0:.0f} s")
     print("\n".join(lines))
+    progress.stage(f"brdfx demo: done in {progress.elapsed():.0f} s")
     return 0
 
 
-def _one_line_warning(message, category, filename, lineno, line=None) -> str:
-    return f"brdfx: warning: {message}\n"   # the message names its file and line
+def _say_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"brdfx: warning: {message}", file=sys.stderr)
 
 
 def main(argv=None) -> int:
@@ -141,7 +150,9 @@ def _main(argv) -> int:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
         warnings.simplefilter("ignore", RuntimeWarning)
-        warnings.formatwarning = _one_line_warning
+        # the library's warnings (a slider value out of range, a default outside its
+        # range) are said once each, on one line, like errors
+        warnings.showwarning = _say_warning
         parser = build_parser(argv, full=False)
         try:
             args = parser.parse_args(argv)

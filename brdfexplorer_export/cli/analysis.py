@@ -10,7 +10,8 @@ from ..analysis import checks, claims, measure, portability
 from ..errors import BrdfxError
 from ..views import plots
 from ..views import figures
-from .common import add_backend, add_force, add_json, add_param, write_json
+from .common import (add_backend, add_force, add_json, add_param, param_assignments,
+                     write_json)
 
 
 def add_commands(sub) -> None:
@@ -101,7 +102,8 @@ def run_check(args) -> int:
         return _run_portability(args)
     if args.quick or args.output or args.skip_backend:
         raise BrdfxError("--quick, --skip-backend and -o go with --portability")
-    report = checks.run_checks(args.file, args.param, args.backend, args.seed,
+    report = checks.run_checks(args.file, param_assignments(args.param), args.backend,
+                               args.seed,
                                mode=args.mode, only=args.only, skip=args.skip,
                                strict=args.strict)
     if args.json:

@@ -3,11 +3,10 @@ from __future__ import annotations
 
 from ..backends import open_program
 from ..brdf import params as P
-from ..brdf.file import load_file
 from ..errors import BrdfxError
 from ..views import compose, framing, geometry, plots
 from .common import (add_backend, add_force, add_param, check_precision, finite,
-                     positive)
+                     param_assignments, positive)
 
 
 # ---------------------------------------------------------------- shared options
@@ -110,9 +109,9 @@ def prepare(args):
         check_frame_options(args)
     out = args.output or f"{args.command_name}.png"
     plots.check_output(out, args.force)
-    assignments = P.parse_assignments(args.param)
-    loaded = [(path, load_file(path), open_program(path, args.backend))
-              for path in args.files]
+    assignments = param_assignments(args.param)
+    loaded = [(path, prog.file, prog) for path, prog in
+              ((p, open_program(p, args.backend)) for p in args.files)]   # read once
     settings = P.settings_for([bf for _, bf, _ in loaded], assignments)
     items = [compose.Item(path, bf, prog, s) for (path, bf, prog), s in zip(loaded, settings)]
     opts = compose.Options(**{k: getattr(args, k) for k in (
