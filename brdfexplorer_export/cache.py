@@ -28,7 +28,7 @@ import sqlite3
 import sys
 import threading
 
-from . import __version__
+from .version import __version__
 
 SCHEMA = 1
 FILE = "results.sqlite"

@@ -85,7 +85,7 @@ def test_every_folder_is_a_package():
 # to compilers (NumPy evaluator, GL, GPU ISA); analysis what is measured (variants,
 # accuracy, stability, checks); views what is drawn; bench cost, targets and selection;
 # cli argparse and printing. The package facade (__init__, __main__) sits on top.
-ORDER = ("version", "errors", "lobes", "outputs", "brdf", "glsl", "backends", "analysis",
+ORDER = ("version", "errors", "cache", "parallel", "lobes", "outputs", "brdf", "glsl", "backends", "analysis",
          "views", "bench", "cli", "(facade)")
 
 

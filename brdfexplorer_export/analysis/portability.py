@@ -38,7 +38,7 @@ from ..brdf.file import load_file
 from ..errors import BrdfxError
 from ..glsl import program
 from ..glsl.track import Tracker
-from ..views import geometry
+from ..brdf.frame import direction
 from . import references
 
 PLAN = {"full": {"theta_step": 10.0, "phi_count": 18},
@@ -57,7 +57,7 @@ def directions(theta_step: float, phi_count: int) -> np.ndarray:
     rings = np.arange(theta_step, 180.0 - theta_step / 2, theta_step)
     ph = np.arange(phi_count) * (360.0 / phi_count)
     tt, pp = np.meshgrid(np.radians(rings), np.radians(ph), indexing="ij")
-    d = geometry.direction(tt, pp).reshape(-1, 3)
+    d = direction(tt, pp).reshape(-1, 3)
     return np.concatenate([[[0.0, 0.0, 1.0]], d, [[0.0, 0.0, -1.0]]])
 
 
@@ -413,33 +413,3 @@ def _short(where: str) -> str:
 
 def _vec(v):
     return "(" + ", ".join(x if isinstance(x, str) else f"{x:.4g}" for x in v) + ")"
-
-
-def figure(report: dict, path, force: bool = False) -> str:
-    """Where the findings happen: L and V of their samples on the sphere, theta
-    radially (0 at the centre, 90 deg the horizon circle, 180 the rim), one colour per
-    finding."""
-    from ..views import plots
-    plots.check_output(path, force)
-    import matplotlib.pyplot as plt
-    plan = report["_plan"]
-    fig, axes = plt.subplots(1, 2, subplot_kw={"projection": "polar"}, figsize=(8, 4.4))
-    rng = np.random.default_rng(0)
-    for k, (where, hits) in enumerate(report["_hits"]):
-        lanes = np.unique(np.concatenate([np.nonzero(h)[0] for h in hits.values()]))
-        if lanes.size > 2000:
-            lanes = rng.choice(lanes, 2000, replace=False)
-        for ax, D in zip(axes, (plan.L, plan.V)):
-            d = D[lanes]
-            th = np.degrees(np.arccos(np.clip(d[:, 2], -1, 1)))
-            ph = np.arctan2(d[:, 1], d[:, 0])
-            ax.scatter(ph, th, s=9, alpha=0.5, color=f"C{k % 10}",
-                       label=_short(where) if ax is axes[0] else None)
-    for ax, name in zip(axes, ("L", "V")):
-        ax.set_ylim(0, 180)
-        ax.set_yticks([45, 90, 135])
-        ax.set_title(f"{name}: theta radially (90 = horizon), phi around", fontsize=9)
-    fig.suptitle(f"{os.path.basename(report['file'])}: {report['verdict']}", fontsize=10)
-    if report["_hits"]:
-        fig.legend(loc="lower center", ncol=3, fontsize=7)
-    return plots.save(fig, path, force)

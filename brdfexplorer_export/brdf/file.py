@@ -17,6 +17,11 @@ from dataclasses import dataclass, field
 
 from ..errors import BrdfxError
 
+# Tokens per shader: a 1 MB table of numbers is about 200000; denser text (`n+n+...`)
+# is refused by the GLSL tokenizer (glsl/tokens.py), which keeps every load or refusal
+# within a stated time; export refuses up front a table that would exceed it.
+MAX_TOKENS = 400000
+
 # Names BRDF Explorer's shader templates already declare (uniforms, inputs/outputs,
 # globals and functions, read from its src/shaderTemplates): a parameter with one of
 # these names would be declared twice and the view would fail to compile.

@@ -10,6 +10,7 @@ from ..analysis import checks, claims, measure, portability
 from ..errors import BrdfxError
 from ..views import plots
 from ..views import figures
+from ..views import portability as portability_figure
 from .common import (add_backend, add_force, add_json, add_param, param_assignments,
                      write_json)
 
@@ -124,7 +125,7 @@ def _run_portability(args) -> int:
     others = [b for b in portability.OTHERS if b not in args.skip_backend]
     report = portability.run_portability(args.file, quick=args.quick, others=others)
     if args.output:
-        portability.figure(report, args.output, args.force)
+        portability_figure.figure(report, args.output, args.force)
     if args.json:
         write_json(portability.public(report), args.json, args.force)
     else:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 
+from ..brdf.file import MAX_TOKENS   # the loader's limits live with the loader
 from .errors import GLSLError
 from .types import TYPE_NAMES, UNSUPPORTED_TYPES
 
@@ -97,9 +98,6 @@ def _word(text, pos):
     return Token(IDENT, text, pos)
 
 
-# Tokens per shader: a 1 MB table of numbers is about 200000; denser text (`n+n+...`)
-# is refused here, which keeps every load or refusal within about two seconds.
-MAX_TOKENS = 400000
 
 
 def tokenize(text: str) -> list[Token]:
