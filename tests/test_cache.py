@@ -304,7 +304,7 @@ def test_lobe_timings_are_reused_only_when_asked(tmp_path, monkeypatch, gl_conte
     """bench/timing.time_lobes: the same run shares a timing; a later run times
     afresh unless --reuse-timings, and then returns the very same Timing."""
     from brdfexplorer_export.bench import timing
-    from brdfexplorer_export.bench.variants import Variant
+    from brdfexplorer_export.analysis.variants import Variant
     calls = []
     real = timing._time_lobes
     monkeypatch.setattr(timing, "_time_lobes", lambda *a: calls.append(1) or real(*a))

@@ -35,6 +35,7 @@ def test_help_and_version_import_no_numpy(args):
     assert not {m for m in mods if m.startswith(("numpy", "matplotlib", "moderngl"))}
     assert mods <= {"brdfexplorer_export", "brdfexplorer_export.cli",
                     "brdfexplorer_export.cli.process",   # signals: stdlib only
+                    "brdfexplorer_export.version",
                     "brdfexplorer_export.errors"}, mods
 
 

@@ -44,7 +44,7 @@ def test_c_grids_are_shared_and_read_only():
 def test_sweeps_of_every_evaluator_go_through_the_cache(tmp_path, monkeypatch):
     """NumpyLobe and ReferenceLobe rows are cached and a hit equals the miss."""
     from brdfexplorer_export import cache
-    from brdfexplorer_export.bench.variants import Variant
+    from brdfexplorer_export.analysis.variants import Variant
     monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
     v = Variant("schlick")
     for ev, precision in ((A.NumpyLobe(), "float64"), (A.ReferenceLobe(), "float64")):

@@ -48,8 +48,8 @@ COMMANDS = {
                "an n range"),
     "isa": ("isa", "instruction counts and modelled cycles on GPUs (real GPU compilers, no "
             "GPU needed)"),
-    "fit": ("fit", "the cheapest lobe (fitted families included) within a tolerance on a "
-            "target; writes its .brdf"),
+    "fit": ("fit", "the cheapest lobe (fitted families included) within a tolerance on "
+            "its targets; writes its .brdf"),
     "eval": ("eval", "evaluate a .brdf file's shader numerically (NumPy GLSL evaluator)"),
     "view": ("view", "write one HTML page that shows the files in a browser (WebGL2, each "
              "file's own GLSL)"),
