@@ -36,10 +36,6 @@ class Builtin:
     def qualifiers(self):
         return ["out" if i in self.outs else "in" for i in range(len(self.params))]
 
-    @property
-    def key(self):
-        return (self.name, self.params)
-
 
 def _c(x, v):
     """Constant v in the dtype of array x (keeps float32 code in float32)."""

@@ -700,7 +700,6 @@ class Compiler:
         pos = f.pos
         nslots = f.nslots
         pslots = [p.sym.slot if p.sym is not None else None for p in f.params]
-        empty_body = body is None
 
         def run(fr, args):
             fr.budget.charge(cost, pos)
@@ -711,8 +710,7 @@ class Compiler:
                     nf.v[slot] = a
             nf.g, nf.mask, nf.ret, nf.loops = fr.g, fr.mask, None, []
             nf.n, nf.empty, nf.budget = fr.n, fr.empty, fr.budget
-            if not empty_body:
-                body(nf)
+            body(nf)
             return nf
         self.funcs[f.key] = run
         return run

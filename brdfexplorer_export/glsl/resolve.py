@@ -171,7 +171,7 @@ class Resolver:
     def _check_recursion(self):
         state = {}
 
-        def visit(f, path):
+        def visit(f):
             state[f.key] = 1
             for callee, pos in f.calls:
                 s = state.get(callee.key)
@@ -179,12 +179,12 @@ class Resolver:
                     self.err(pos, f"recursion: {callee.name!r} calls itself "
                              "(GLSL forbids recursion)")
                 if s is None:
-                    visit(self.defs[callee.key], path + [callee])
+                    visit(self.defs[callee.key])
             state[f.key] = 2
 
         for f in self.defs.values():
             if f.key not in state:
-                visit(f, [f])
+                visit(f)
 
     def function(self, f: ast.FunctionDef):
         f.ret = type_from_name(f.tspec.name) if f.tspec.size is None else \

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-BASES = ("float", "int", "bool")
 
 
 @dataclass(frozen=True)

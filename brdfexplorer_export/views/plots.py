@@ -89,10 +89,10 @@ def save(fig, path, force: bool = False, dpi: int = 110) -> str:
 # ---------------------------------------------------------------- polar plot
 
 def _polar_theta_v(n: int) -> np.ndarray:
-    """theta_V (degrees) of BRDF Explorer's 361 polar samples: |a - 90 deg|."""
-    if n != 361:
-        return np.zeros(n)
-    return np.abs(np.arange(n) * 0.5 - 90.0)
+    """theta_V (degrees) of BRDF Explorer's polar samples: |a - 90 deg|."""
+    if n != geometry.POLAR_SAMPLES:     # a curve is always sampled at the polar angles
+        raise ValueError(f"{n} polar samples, not {geometry.POLAR_SAMPLES}")
+    return np.abs(np.degrees(geometry.polar_angles()) - 90.0)
 
 
 def frame_text(ax, frame: framing.Frame, extra: str = "") -> None:
