@@ -9,6 +9,7 @@ import pytest
 
 from brdfexplorer_export import lobes
 from brdfexplorer_export.backends import gl, isa
+from brdfexplorer_export.backends.isa import cost
 from brdfexplorer_export.bench import choose, counted, fit, targets
 from brdfexplorer_export.analysis.variants import Variant
 from brdfexplorer_export.brdf import export
@@ -160,7 +161,8 @@ def test_whole_file_costs_are_the_exported_files(tmp_path):
     on_disk = isa.isa_costs([isa.Job(source=p) for p in paths], "gfx1100")
     assert files["cycles"] == on_disk[1].cycles["issue"]
     assert math.isclose(files["vs_pow"], files["cycles"] / on_disk[0].cycles["issue"])
-    assert math.isclose(files["tie"], 1.0 / on_disk[0].cycles["issue"])
+    # a tie is one vector instruction of the target's model (half a cycle in wave64)
+    assert math.isclose(files["tie"], cost.MODELS["gfx1100"].alu / on_disk[0].cycles["issue"])
     assert files["cycles"] > lobe["cycles"] and files["counts"]["trans"] >= 1
     with pytest.raises(BrdfxError, match="regime"):
         counted.file_costs([v], "gfx1100", "bogus")
