@@ -165,7 +165,7 @@ def test_fit_checks_every_file_it_might_write_before_the_work(tmp_path, capsys):
     from brdfexplorer_export.cli import fit
     cand = next(c for c in choose.candidate_variants(100, 100, unique=False)
                 if c.variant is not None)
-    brdf, txt = fit._paths(str(tmp_path), cand)
+    brdf, txt = fit._paths(str(tmp_path), cand.label)
     with open(txt, "w") as fh:
         fh.write(NOTES)
     cpu = time.process_time()

@@ -116,13 +116,13 @@ def run_demo(args) -> int:
     from .common import Progress
     out = args.output
     progress = Progress()
-    progress.stage(f"brdfx demo: {len(DEMO_STEPS)} steps into {os.path.abspath(out)}")
     steps = [(importlib.import_module(f".{module}", __package__), func, files)
              for module, func, files in DEMO_STEPS]
     with outputs.Plan(args.force) as plan:
         for path in (p for module, _, files in steps for p in getattr(module, files)(out)):
             plan.folder(os.path.dirname(path))   # every path checked before any work
             plan.check(path)
+        progress.stage(f"brdfx demo: {len(DEMO_STEPS)} steps into {os.path.abspath(out)}")
         lines = [f"brdfx demo {__version__}: output in {os.path.abspath(out)}"]
         for i, (module, func, _) in enumerate(steps):
             name = module.__name__.rsplit(".", 1)[-1]
