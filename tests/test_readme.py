@@ -73,7 +73,7 @@ def _classify():
         shell = [p.strip() for p in span.split("&&")]
         words = shell[0].split()
         if len(words) == 2 or _SYNOPSIS.search(shell[0]):
-            if words[1] != "--help":
+            if not words[1].startswith("-"):    # `brdfx --help`, `--version`: run
                 helps.add(words[1])
                 continue
         m = _EXIT.match(after)
