@@ -23,7 +23,7 @@ import numpy as np
 
 from . import ast, ops
 from .fold import Folder
-from .ops import lanes, stack
+from .ops import lanes
 from .types import VOID, dtype_of
 
 LOOP_CAP = 1 << 16   # iterations of one loop in one run before it counts as endless
