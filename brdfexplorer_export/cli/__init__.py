@@ -160,7 +160,8 @@ def _main(argv) -> int:
             return int(exc.code or 0)
         from .. import outputs
         from ..glsl import work
-        from .common import apply_cache
+        from .common import apply_cache, start_clock
+        start_clock()
         apply_cache(args)
         # one plan per command: no write of it may replace one of its input files
         inputs = [getattr(args, k, None) for k in ("file", "brdfs")] + list(

@@ -160,13 +160,21 @@ def write_json(data, path, force: bool = False) -> None:
     outputs.write(path, outputs.to_json(data), force)
 
 
+_RUN_START = [time.perf_counter()]   # one clock per command run (main starts it)
+
+
+def start_clock() -> None:
+    _RUN_START[0] = time.perf_counter()
+
+
 class Progress:
-    """Progress on stderr: a rewritten line on a terminal, stage lines otherwise."""
+    """Progress on stderr: a rewritten line on a terminal, stage lines otherwise; times
+    from the start of the run, so nested stages (the demo's bench) read on one clock."""
 
     def __init__(self, stream=None):
         self.stream = stream or sys.stderr
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.t0 = time.perf_counter()
+        self.t0 = _RUN_START[0]
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
