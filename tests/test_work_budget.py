@@ -173,7 +173,7 @@ def test_ctrl_c_while_mesa_compiles_is_one_line_and_130(tmp_path):
     try:
         gl.context()
     except gl.GLUnavailable as exc:
-        if gl.gl_required():
+        if os.environ.get("BRDFX_REQUIRE_GL", "") not in ("", "0"):
             raise
         pytest.skip(f"no GL: {exc}")
     f = tmp_path / "calls.brdf"   # 2^16 calls inlined: Mesa compiles for minutes

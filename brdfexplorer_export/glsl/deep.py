@@ -48,20 +48,32 @@ def _in_worker(fn, args):
                                      f"(it takes {MAX_NESTING} levels)", None)
         except BaseException as exc:   # handed to the calling thread below
             box["error"] = exc
+        finally:
+            done.set()                 # its frames are unwound: the limit may go back
+
+    # after an interrupt inside Thread.join(), is_alive() was seen to say False while the
+    # worker still ran (CPython 3.11): the worker's own last step is what counts
+    done = threading.Event()
 
     with _LOCK:
         old_limit = sys.getrecursionlimit()
         old_stack = threading.stack_size()
         sys.setrecursionlimit(max(old_limit, MAX_NESTING * FRAMES_PER_LEVEL))
+        worker = None
         try:
             threading.stack_size(STACK_BYTES)
             try:
                 worker = threading.Thread(target=work, name="brdfx-deep", daemon=True)
+                worker.done = done
                 worker.start()
             finally:
                 threading.stack_size(old_stack)
             _join(worker)
         finally:
+            # an interrupt may land anywhere here, even before _join: the worker stops
+            # before the limit goes back, whatever raised
+            if worker is not None and not done.is_set():
+                _stop(worker)
             sys.setrecursionlimit(old_limit)
     if "error" in box:
         raise box["error"]
@@ -69,15 +81,20 @@ def _in_worker(fn, args):
 
 
 def _join(worker):
-    """worker.join(); an interrupt meanwhile stops the worker first, then goes on."""
-    interrupt = None
-    while True:
+    """Wait for the worker; an interrupt meanwhile stops the worker first, then goes on."""
+    try:
+        worker.done.wait()
+    except BaseException:     # Ctrl-C or SIGTERM in this thread
+        _stop(worker)
+        raise
+
+
+def _stop(worker):
+    """KeyboardInterrupt raised in the worker at its next step; wait until it unwound."""
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(worker.ident),
+                                               ctypes.py_object(KeyboardInterrupt))
+    while not worker.done.is_set():
         try:
-            worker.join()
-            break
-        except KeyboardInterrupt as exc:   # raised in the worker at its next step
-            interrupt = interrupt or exc
-            ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(worker.ident),
-                                                       ctypes.py_object(KeyboardInterrupt))
-    if interrupt is not None:
-        raise interrupt
+            worker.done.wait()
+        except BaseException:  # a second interrupt: the worker must unwind first
+            continue
