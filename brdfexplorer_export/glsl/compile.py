@@ -88,6 +88,10 @@ CHAIN = 8   # binary chains at least this long run as one loop, not nested closu
 
 
 class Compiler:
+    # a pure ?: or && / || side runs on every lane and is selected (as GPUs may);
+    # glsl/track.py turns that off to see only what GLSL evaluates
+    select_pure = True
+
     def __init__(self, fdtype, loop_cap=LOOP_CAP, instrument=None):
         """instrument: None, or an object whose wrap(f, op) returns the function to
         use in place of f, the NumPy function of one arithmetic operation (op: "+",
@@ -271,7 +275,7 @@ class Compiler:
 
     def _logic(self, op, a, right):
         is_and = op == "&&"
-        pure = right.pure
+        pure = self.select_pure and right.pure
         self.narrowed += 1
         b = self.expr(right)
         self.narrowed -= 1
@@ -301,7 +305,7 @@ class Compiler:
         self.narrowed += 1
         a, b = self.expr(e.a), self.expr(e.b)
         self.narrowed -= 1
-        pure = e.a.pure and e.b.pure
+        pure = self.select_pure and e.a.pure and e.b.pure
 
         def ternary(fr):
             cv = c(fr)

@@ -241,54 +241,11 @@ class TrackingCompiler(Compiler):
             return r
         return tracked
 
-    # ------------------------------------------------ selections
     # The plain compiler runs both sides of a pure ?: and the right side of a pure
     # && / || on every lane (a select, as GPUs may); GLSL evaluates only the chosen
     # side, so here each side runs under its own mask: `x > 0.0 ? log(x) : 0.0` is
     # not a finding.
-    def x_Ternary(self, e):
-        c = self.expr(e.cond)
-        self.narrowed += 1
-        a, b = self.expr(e.a), self.expr(e.b)
-        self.narrowed -= 1
-
-        def ternary(fr):
-            cv = c(fr)
-            if cv.shape[0] == 1:
-                return a(fr) if cv[0] else b(fr)
-            m = fr.mask
-            ma = cv if m is None else m & cv
-            mb = ~cv if m is None else m & ~cv
-            fr.mask = ma
-            va = a(fr) if ma.any() else None
-            fr.mask = mb
-            vb = b(fr) if mb.any() else None
-            fr.mask = m
-            if va is None:
-                return vb
-            return va if vb is None else np.where(cv, va, vb)
-        return ternary
-
-    def _logic(self, op, a, right):
-        is_and = op == "&&"
-        self.narrowed += 1
-        b = self.expr(right)
-        self.narrowed -= 1
-
-        def logic(fr):
-            x = a(fr)
-            if x.shape[0] == 1:
-                return x if bool(x[0]) != is_and else b(fr)
-            m = fr.mask
-            need = x if is_and else ~x
-            active = need if m is None else m & need
-            if not active.any():
-                return x
-            fr.mask = active
-            y = b(fr)
-            fr.mask = m
-            return np.logical_and(x, y) if is_and else np.logical_or(x, y)
-        return logic
+    select_pure = False
 
     # ------------------------------------------------ indices
     def x_Index(self, e):
