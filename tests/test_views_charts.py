@@ -1,8 +1,9 @@
 """The bench's pictures: Pareto chart (common n set, frontier among usable errors,
 labels that do not overlap, one panel row per target) and the stability heat map;
 the demo's recommendation in words."""
-import matplotlib
+import math
 
+import matplotlib
 matplotlib.use("Agg")
 
 from brdfexplorer_export.bench import charts, recommend  # noqa: E402
@@ -116,6 +117,13 @@ def _spread():
             entry("closed_form", 1.5, 2.5e-3), entry("literal", 1.4, 1e-3)]
 
 
+def _box_distance(box, p) -> float:
+    """Display-space distance from point p to a box (0 inside)."""
+    dx = max(box.x0 - p[0], 0.0, p[0] - box.x1)
+    dy = max(box.y0 - p[1], 0.0, p[1] - box.y1)
+    return math.hypot(dx, dy)
+
+
 def test_labels_name_their_own_marker_and_stay_off_the_frontier():
     from viewhelpers import line_points, lines_through
     fig, panels = charts.pareto_figure(_spread(), [charts.Target(
@@ -127,7 +135,7 @@ def test_labels_name_their_own_marker_and_stay_off_the_frontier():
                     if ln.get_label().startswith("Pareto")}
         assert frontier
         for i, (_, box) in enumerate(text_boxes(fig, p.labels)):
-            d = [charts._box_distance(box, c) for c in centers]
+            d = [_box_distance(box, c) for c in centers]
             assert min(range(len(d)), key=d.__getitem__) == i, p.names[i]
             assert not lines_through(box, frontier), p.names[i]
         assert all(t.get_fontsize() >= 8 for t in p.labels)          # readable

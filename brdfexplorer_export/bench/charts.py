@@ -184,11 +184,8 @@ def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, 
                  left_out, texts)
 
 
-def _box_distance(box, p) -> float:
-    """Display-space distance from point p to a box (0 inside)."""
-    dx = max(box.x0 - p[0], 0.0, p[0] - box.x1)
-    dy = max(box.y0 - p[1], 0.0, p[1] - box.y1)
-    return math.hypot(dx, dy)
+_RADII = (5, 11, 18, 27, 38, 52, 70, 92, 120)      # points from the marker
+_SPOTS = [(r, 2 * math.pi * k / 16) for r in _RADII for k in range(16)]
 
 
 def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()):
@@ -197,64 +194,72 @@ def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()
     drawn line of `lines` (the frontier: a red label on the red line is unreadable),
     stays in the axes, and is nearer its own marker than any other (so it names the
     right point); where no position meets all of that, the first one that meets all
-    but the nearness. A thin leader line joins a far label to its point."""
-    from matplotlib.transforms import Bbox, offset_copy
+    but the nearness. A thin leader line joins a far label to its point.
+
+    Each text is measured once; its box at every position is that box moved (display
+    pixels), all positions tested at once, so a chart of 30 labels is not 4,000 text
+    layouts."""
+    from matplotlib.transforms import offset_copy
     fig = ax.figure
     renderer = fig.canvas.get_renderer()
-    to_px = ax.transData.transform
-    centers = [to_px(p) for p in pts]
-    marks = [Bbox.from_bounds(*(c - 4), 8, 8) for c in centers]
+    centers = np.array([ax.transData.transform(p) for p in pts]).reshape(-1, 2)
     inside = ax.get_window_extent(renderer)
-    placed = [a.get_window_extent(renderer) for a in avoid]
+    placed = [tuple(a.get_window_extent(renderer).extents) for a in avoid]
+    placed += [(cx - 4, cy - 4, cx + 4, cy + 4) for cx, cy in centers]     # markers
     path = []
     for ln in lines:                       # the lines as points every 2 pixels
-        xy = to_px(np.column_stack(ln.get_data()).astype(float))
+        xy = ax.transData.transform(np.column_stack(ln.get_data()).astype(float))
         for u, v in zip(xy[:-1], xy[1:]):
             k = max(2, int(np.hypot(*(v - u)) / 2) + 1)
             path.append(u + np.linspace(0, 1, k)[:, None] * (v - u))
     path = np.concatenate(path) if path else np.zeros((0, 2))
+    scale = fig.dpi / 72.0
+    r = np.array([s[0] for s in _SPOTS])
+    dx = r * np.cos([s[1] for s in _SPOTS])
+    dy = r * np.sin([s[1] for s in _SPOTS])
+    ha = np.where(dx > 1, 0.0, np.where(dx < -1, 1.0, 0.5))    # left, right, center
+    va = np.where(dy > 1, 0.0, np.where(dy < -1, 1.0, 0.5))    # bottom, top, center
     texts = [None] * len(pts)
     for i in order:
         px = centers[i]
-        text = ax.text(*pts[i], names[i], fontsize=fontsize, color=colors[i], zorder=4)
-        best = None
-        for radius in (5, 11, 18, 27, 38, 52, 70, 92, 120):
-            for k in range(16):
-                ang = 2 * math.pi * k / 16
-                dx, dy = radius * math.cos(ang), radius * math.sin(ang)
-                spot = (offset_copy(ax.transData, fig, dx, dy, units="points"),
-                        "left" if dx > 1 else "right" if dx < -1 else "center",
-                        "bottom" if dy > 1 else "top" if dy < -1 else "center", radius)
-                text.set_transform(spot[0])
-                text.set_ha(spot[1])
-                text.set_va(spot[2])
-                box = text.get_window_extent(renderer)
-                if not (inside.contains(box.x0, box.y0) and inside.contains(box.x1, box.y1)
-                        and not any(box.overlaps(b) for b in placed)
-                        and not any(box.overlaps(m) for m in marks)
-                        and not (len(path) and np.any(
-                            (path[:, 0] > box.x0) & (path[:, 0] < box.x1)
-                            & (path[:, 1] > box.y0) & (path[:, 1] < box.y1)))):
-                    continue
-                own = _box_distance(box, px)
-                if all(own < _box_distance(box, c) for j, c in enumerate(centers)
-                       if j != i):
-                    best = spot
-                    break
-                best = best or spot
-            else:
-                continue
-            break
-        if best is not None:
-            text.set_transform(best[0])
-            text.set_ha(best[1])
-            text.set_va(best[2])
-            radius = best[3]
-        placed.append(text.get_window_extent(renderer))
+        text = ax.text(*pts[i], names[i], fontsize=fontsize, color=colors[i], zorder=4,
+                       ha="left", va="bottom")
+        box0 = text.get_window_extent(renderer)      # at the point, left/bottom aligned
+        w, h = box0.width, box0.height
+        x0 = box0.x0 + dx * scale - ha * w
+        y0 = box0.y0 + dy * scale - va * h
+        x1, y1 = x0 + w, y0 + h
+        ok = ((x0 >= inside.x0) & (x1 <= inside.x1) & (y0 >= inside.y0) & (y1 <= inside.y1))
+        for bx0, by0, bx1, by1 in placed:
+            ok &= ~((x0 <= bx1) & (bx0 <= x1) & (y0 <= by1) & (by0 <= y1))   # Bbox.overlaps
+        if len(path):
+            for k in np.flatnonzero(ok):
+                ok[k] = not np.any((path[:, 0] > x0[k]) & (path[:, 0] < x1[k])
+                                   & (path[:, 1] > y0[k]) & (path[:, 1] < y1[k]))
+        # distance from each position's box to every marker: its own must be nearest
+        gx = np.maximum(np.maximum(x0[:, None] - centers[None, :, 0], 0.0),
+                        centers[None, :, 0] - x1[:, None])
+        gy = np.maximum(np.maximum(y0[:, None] - centers[None, :, 1], 0.0),
+                        centers[None, :, 1] - y1[:, None])
+        dist = np.hypot(gx, gy)
+        own = dist[:, i].copy()
+        dist[:, i] = np.inf
+        nearest = own < dist.min(axis=1) if len(pts) > 1 else np.ones(len(own), bool)
+        good = np.flatnonzero(ok & nearest)
+        fair = np.flatnonzero(ok)
+        # the first position that meets everything, else the first but the nearness
+        k = good[0] if good.size else (fair[0] if fair.size else None)
+        radius = 5
+        if k is not None:
+            text.set_transform(offset_copy(ax.transData, fig, dx[k], dy[k], units="points"))
+            text.set_ha({0.0: "left", 1.0: "right", 0.5: "center"}[ha[k]])
+            text.set_va({0.0: "bottom", 1.0: "top", 0.5: "center"}[va[k]])
+            radius = r[k]
+        box = text.get_window_extent(renderer)
+        placed.append(tuple(box.extents))
         texts[i] = text
         if radius > 11:
-            b = placed[-1]
-            end = (min(max(px[0], b.x0), b.x1), min(max(px[1], b.y0), b.y1))
+            end = (min(max(px[0], box.x0), box.x1), min(max(px[1], box.y0), box.y1))
             ax.plot(*ax.transData.inverted().transform([px, end]).T, color="0.6",
                     lw=0.5, zorder=2)
     return texts
