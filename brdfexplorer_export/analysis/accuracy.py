@@ -284,6 +284,85 @@ _ORDER = ("epicenter_max_rel", "epicenter_max_abs", "lobe_max_abs", "lobe_max_re
           "nonfinite", "negative")
 
 
+# ---------------------------------------------------------------- the worst error
+
+MAX_METRICS = tuple(m for m in METRICS if "_max_" in m)
+
+
+@functools.lru_cache(maxsize=8)
+def _shared_grid(ns: tuple, quick: bool):
+    """(c, n, exact, starts) of every n's c grid end to end, float32-rounded as the
+    evaluators receive them: built once per n set in a run and shared by every
+    candidate (read-only)."""
+    grids = [c_grid(n, quick=quick) for n in ns]
+    c = np.concatenate(grids)
+    nn = f32(np.concatenate([np.full(g.size, n) for g, n in zip(grids, ns)]))
+    exact = lobes.reference_exact(c, nn)
+    starts = np.concatenate([[0], np.cumsum([g.size for g in grids])[:-1]]).astype(np.intp)
+    for a in (c, nn, exact, starts):
+        a.flags.writeable = False
+    return c, nn, exact, starts
+
+
+def worst_error(evaluate, variant: Variant, ns, metric: str, *, quick: bool = False,
+                chunk: int = 400_000) -> dict:
+    """{"error", "n", "nonfinite", "output_hash"}: the worst of one max metric over ns
+    in float32 (inf and the first n with a NaN/inf output where there is one), and a
+    SHA-256 of every float32 output (equal hashes: the same outputs everywhere, e.g.
+    one code after the compiler's lowering). What selection needs of a sweep, on one
+    shared grid; kept in the result cache as sweep() is."""
+    if metric not in MAX_METRICS:
+        raise BrdfxError(f"worst_error takes one of {', '.join(MAX_METRICS)}, not {metric}")
+    ns = tuple(float(x) for x in ns)
+    ident = getattr(evaluate, "identity", None)
+    compute = lambda: _worst_error(evaluate, variant, ns, metric, bool(quick), chunk)
+    if ident is None:
+        return compute()
+    return cache.get_or_compute("worst-error", (ident, evaluate.runs(variant), ns, metric,
+                                                bool(quick)), compute)
+
+
+def _worst_error(evaluate, variant, ns, metric, quick, chunk) -> dict:
+    import hashlib
+    c, nn, exact, starts = _shared_grid(ns, quick)
+    digest = hashlib.sha256()
+    per_n, bad = np.zeros(len(ns)), np.zeros(len(ns), dtype=np.int64)
+    bounds = list(starts) + [c.size]
+    i = 0
+    while i < len(ns):                   # whole n per evaluator call, about chunk samples
+        j = i + 1
+        while j < len(ns) and bounds[j + 1] - bounds[i] <= chunk:
+            j += 1
+        a, b = bounds[i], bounds[j]
+        f32_out = np.asarray(evaluate(variant, c[a:b], nn[a:b], "float32"), dtype=np.float32)
+        digest.update(f32_out.tobytes())
+        f = f32_out.astype(np.float64)
+        finite = np.isfinite(f)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            err = np.where(finite, np.abs(f - exact[a:b]), np.inf)
+            if metric.endswith("_rel"):
+                err = err / exact[a:b]
+        zone = np.ones(b - a, dtype=bool)
+        if metric.startswith("epicenter"):
+            zone = exact[a:b] >= 0.5
+        elif metric == "lobe_max_rel":
+            zone = exact[a:b] >= VISIBLE
+        zone |= ~finite                   # a NaN/inf counts wherever it is
+        seg = starts[i:j] - a
+        found = np.logical_or.reduceat(zone, seg)
+        per_n[i:j] = np.where(found, np.maximum.reduceat(np.where(zone, err, -np.inf), seg),
+                              0.0)
+        bad[i:j] = np.add.reduceat((~finite).astype(np.int64), seg)
+        i = j
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        return {"error": float("inf"), "n": ns[k], "nonfinite": int(bad.sum()),
+                "output_hash": digest.hexdigest()}
+    k = int(np.argmax(per_n))
+    return {"error": float(per_n[k]), "n": ns[k], "nonfinite": 0,
+            "output_hash": digest.hexdigest()}
+
+
 def variant_ns(variant: Variant, ns) -> list[float]:
     """The n of `ns` that the variant serves (a literal variant: its own n only)."""
     return [float(n) for n in ns if variant.serves(n)]

@@ -25,7 +25,6 @@ members after), then the order of the deliveries (literal, table, closed form).
 """
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -223,28 +222,6 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
 EVALUATOR_NS = 12    # the GLSL evaluator is slow: it checks up to this many n of the grid
 
 
-class _Fingerprint:
-    """An evaluator that also hashes every output it returns (float32 bits)."""
-
-    def __init__(self, evaluate):
-        self.evaluate, self.hash = evaluate, hashlib.sha256()
-
-    def __call__(self, v, c, n, precision):
-        f = np.asarray(self.evaluate(v, c, n, precision), dtype=np.float32)
-        self.hash.update(f.tobytes())
-        return f
-
-
-def _worst_error(evaluate, v: Variant, ns, metric: str, quick: bool):
-    """(worst error, its n) of v over ns in float32; inf at the first NaN/inf."""
-    rows = accuracy.sweep(evaluate, v, ns, "float32", quick=quick)
-    bad = [r for r in rows if r["nonfinite"]]
-    if bad:
-        return math.inf, bad[0]["n"]
-    w = max(rows, key=lambda r: r[metric])
-    return w[metric], w["n"]
-
-
 def measure_errors(candidates: list[Candidate], ctx, *, lo: float, hi: float,
                    metric: str, quick: bool = False, evaluator: bool = False,
                    progress=None) -> None:
@@ -260,17 +237,16 @@ def measure_errors(candidates: list[Candidate], ctx, *, lo: float, hi: float,
     mesa = accuracy.GLLobe(ctx)
     pick = np.unique(np.linspace(0, ns.size - 1, min(ns.size, EVALUATOR_NS)).astype(int))
     for i, c in enumerate(live):
-        seen = _Fingerprint(mesa)
-        found = {"Mesa": _worst_error(seen, c.variant, ns, metric, quick)}
+        found = {"Mesa": accuracy.worst_error(mesa, c.variant, ns, metric, quick=quick)}
         if evaluator:
-            found["evaluator"] = _worst_error(accuracy.NumpyLobe(), c.variant, ns[pick],
-                                              metric, quick)
-        on = max(found, key=lambda name: found[name][0])     # equal: Mesa's
-        c.max_error, c.worst_n = found[on]
-        c.extra["output_hash"] = seen.hash.hexdigest()
+            found["evaluator"] = accuracy.worst_error(accuracy.NumpyLobe(), c.variant,
+                                                      ns[pick], metric, quick=quick)
+        on = max(found, key=lambda name: found[name]["error"])     # equal: Mesa's
+        c.max_error, c.worst_n = found[on]["error"], found[on]["n"]
+        c.extra["output_hash"] = found["Mesa"]["output_hash"]
         if evaluator:
-            c.extra.update(error_gl=found["Mesa"][0],
-                           error_evaluator=found["evaluator"][0], error_on=on)
+            c.extra.update(error_gl=found["Mesa"]["error"],
+                           error_evaluator=found["evaluator"]["error"], error_on=on)
         if progress:
             progress(f"errors {i + 1}/{len(live)}: {c.label}")
 

@@ -27,6 +27,13 @@ from . import counted, targets, timing
 LITERAL_SCORE_N = tuple(sorted(set(variants.SCORE_N) | set(accuracy.REPORT_N)))
 
 
+# The quick bench's tables span the default files' slider (n 1 .. 256, brdfs/x.brdf),
+# the full bench's BRDF Explorer's own (1 .. 1000, x_wide.brdf): RADV's compile time grows
+# about as the square of a constant table's length (12 s for 1,001 entries, 0.5 s for 256,
+# on this 2-core box), which would be most of a quick bench.
+QUICK_TABLES = (1.0, 256.0)
+
+
 def _static_ops(v: variants.Variant):
     """Operation counts by class of the variant's lobe function, from the NumPy
     evaluator's syntax tree (glsl/opcount.py)."""
@@ -95,7 +102,8 @@ def run_measurements(target: str = "llvmpipe", *, gpu_targets=(), quick: bool = 
         raise BrdfxError("--repeats must be at least 3 (a median needs them)")
     t_start = time.perf_counter()
     prim = variants.primary_variants()
-    deliv = [v for v in variants.delivery_variants() if v.id not in {p.id for p in prim}]
+    deliv = [v for v in variants.delivery_variants(QUICK_TABLES if quick else variants.WIDE)
+             if v.id not in {p.id for p in prim}]
     failed = preflight(prim + deliv, target)
     for key, msg in failed.items():
         stage(f"SKIPPED {key}: {msg}")

@@ -23,7 +23,8 @@ def add_commands(sub) -> None:
                        "targets add a column each.")
     add_targets(p)
     p.add_argument("--quick", action="store_true",
-                   help="fewer n, c samples and repeats: under a minute on 2 cores")
+                   help="fewer n, c samples and repeats, tables over n 1 .. 256 (the full "
+                   "bench: 1 .. 1000)")
     add_json(p, "all results")
     p.add_argument("-o", "--output", default=os.path.join("brdfx-out", "bench"),
                    help="output folder (default: brdfx-out/bench)")
