@@ -79,3 +79,35 @@ def test_the_bench_recommendation_gives_pow_spellings_one_timed_cost():
     counted = charts.measured_targets({"targets": ["gfx1100"]})[0]
     _, winners = recommend.recommend(res, [counted], lo=1.0, hi=100.0)
     assert winners == {"gfx1100": "exp2_log2"}
+
+
+def test_twins_give_every_timing_the_run_resolution(ctx):
+    res, _ = timing.time_lobes(ctx, [Variant("blinn_phong"), Variant("schlick")],
+                               repeats=3, target_ms=2.0, groups=16, inner=1)
+    assert not any(k.startswith("_pow_twin") for k in res)        # measured, not shown
+    found = {t.resolution for t in res.values()}
+    assert len(found) == 1 and found.pop() >= 0.0
+    t, pow_ns = res["schlick"], res["_pow"].cost_ns
+    entry = t.cost_entry(pow_ns)
+    assert entry["tie"] == max(t.spread_ns / pow_ns, t.resolution, timing.TIE_FLOOR)
+    assert "copy of pow" in timing.twin_source("x", 1) and timing.twin_source("x", 1) != \
+        timing.twin_source("x", 2)
+
+
+def _timed(label, cost, tie, err, timed=True):
+    return choose.Candidate(Variant("blinn_phong"), label, max_error=err, worst_n=1.0,
+                            costs={"llvmpipe": {"vs_pow": cost, "tie": tie,
+                                                "timed": timed}})
+
+
+def test_timed_costs_tie_where_their_resolutions_overlap():
+    # 0.68 +- 0.3 against 1.00 +- 0.17: a tie, which the exact one wins
+    exact, cheap = _timed("exact", 1.0, 0.17, 1e-5), _timed("cheap", 0.68, 0.3, 7e-4)
+    assert choose.choose([exact, cheap], 2e-3) is exact and "a tie" in cheap.reason
+    # 0.4 +- 0.1 against 1.00 +- 0.1: told apart, the cheaper wins
+    exact, cheap = _timed("exact", 1.0, 0.1, 1e-5), _timed("cheap", 0.4, 0.1, 7e-4)
+    assert choose.choose([exact, cheap], 2e-3) is cheap
+    # a count is exact: only the cheapest's one cycle counts, not the other's too
+    exact = _timed("exact", 1.0, 0.2, 1e-5, timed=False)
+    cheap = _timed("cheap", 0.75, 0.2, 7e-4, timed=False)
+    assert choose.choose([exact, cheap], 2e-3) is cheap

@@ -18,8 +18,8 @@ Pruned before paying: cost is measured only for candidates whose error is within
 tolerance (only they can win). One cost for one code: on a timed target, candidates
 whose float32 outputs on Mesa are bit-identical over the whole error grid (the same
 code after Mesa's lowering, e.g. exp2_log2 and blinn_phong on llvmpipe) are timed once,
-as the first of them in ORDER. Ties (within the resolution of the cheapest: the timing
-spread, or one modelled cycle) go to the smaller error, then to the simpler method:
+as the first of them in ORDER. Ties (within one modelled cycle of the cheapest; timed:
+where the two timings' resolutions overlap) go to the smaller error, then to the simpler method:
 the registry's order (`lobes.METHODS`, blinn_phong first among pow's spellings, fitted
 members after), then the order of the deliveries (literal, table, closed form).
 """
@@ -170,8 +170,8 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
 
     A candidate is kept when its measured error is within the tolerance and its cost
     was measured; the winner is the kept one whose cost on its worst target is least,
-    where candidates within the resolution of the cheapest (per target: the timing
-    spread, or one modelled cycle) tie: the smaller error wins, then the earlier in
+    where candidates within the resolution of the cheapest (per target: one modelled
+    cycle, or the timing resolution, bench/timing.py, plus the candidate's own) tie: the smaller error wins, then the earlier in
     the list (candidate_variants lists the registry's order, the simpler first). None
     when no candidate meets the tolerance."""
     check_tolerance(tolerance)
@@ -201,7 +201,7 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
     cheapest = min(kept, key=lambda c: (c.worst[0],) + rank(c))
     low, target = cheapest.worst
     tie = cheapest.costs[target]["tie"]
-    tied = [c for c in kept if c.worst[0] <= low + tie]
+    tied = [c for c in kept if c.worst[0] <= low + tie + _own_tie(c)]
     best = min(tied, key=rank)
     for c in kept:
         ratio, where = c.worst
@@ -217,6 +217,13 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
                        else "as accurate and simpler")
                 c.reason += f" (a tie with {best.label}, which is {why})"
     return best
+
+
+def _own_tie(c: Candidate) -> float:
+    """A timed cost's own resolution, added to the cheapest's: two timings tie when
+    their resolutions overlap. A count is exact: the cheapest's one cycle suffices."""
+    entry = c.costs[c.worst[1]]
+    return entry["tie"] if entry.get("timed") else 0.0
 
 
 EVALUATOR_NS = 12    # the GLSL evaluator is slow: it checks up to this many n of the grid

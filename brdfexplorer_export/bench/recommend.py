@@ -60,7 +60,7 @@ def candidates(entries, target, ns, metric, literal: bool) -> list[Candidate]:
         tie = known.get("tie", (same.get("cost_spread_ns") or 0.0) / pow_cost)
         out.append(Candidate(None, e["id"], cost_vs_pow=cost / pow_cost, max_error=err,
                              worst_n=at, costs={target.name: {"vs_pow": cost / pow_cost,
-                                                              "tie": tie}}))
+                                                              "tie": tie, "timed": timed}}))
     return out
 
 

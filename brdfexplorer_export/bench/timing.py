@@ -21,7 +21,10 @@ The method (every choice is there to measure throughput, not a compiler's clever
   `cost_vs_pow` is the median over rounds of cost / cost of pow in that round: ratios
   measured in one run, robust to a machine that other work slows down and speeds up.
   pow is `blinn_phong`'s own program (its exported file at the file level), so
-  blinn_phong is exactly 1.00 x pow and "x pow" means one thing everywhere.
+  blinn_phong is exactly 1.00 x pow and "x pow" means one thing everywhere;
+- the resolution: copies of pow's program, compiled apart, are timed in the same rounds;
+  costs closer than the farthest copy from 1.00 x pow (or than the rounds' spread, or
+  TIE_FLOOR) are a tie, which the selection breaks by a stated order, not by noise.
 
 Two levels: the lobe function alone, f(c, n), and each exported .brdf whole (its
 BRDF(L, V, N, X, Y) over hemisphere samples, the file's uniforms at their defaults and
@@ -174,12 +177,31 @@ class Timing:
     spread_ns: float               # (p75 - p25) of the per-round costs
     rounds: list[float]            # the per-round costs, ns
     checksum: float
+    resolution: float = 0.0        # x pow: how far copies of pow's code landed (below)
 
     def cost_entry(self, pow_ns: float) -> dict:
         """This timing as a cost entry of the one form (bench/counted.py's docstring):
-        relative to pow, the interquartile spread as the resolution."""
+        relative to pow, the resolution is the larger of the interquartile spread, the
+        twins' distance from pow in the same rounds and TIE_FLOOR."""
+        spread = self.spread_ns / pow_ns if pow_ns > 0 else math.inf
         return {"vs_pow": self.cost_vs_pow, "ns": self.cost_ns,
-                "tie": self.spread_ns / pow_ns if pow_ns > 0 else math.inf, "timed": True}
+                "tie": max(spread, self.resolution, TIE_FLOOR), "timed": True}
+
+
+# Two timed costs closer than this (x pow) are a tie: a tenth of pow's cost decides no
+# choice of lobe. Above it the run's own resolution counts: TWINS separately compiled
+# copies of pow's own code are timed beside the others, and the farthest of them from
+# pow says how far apart two compiles of one code land in these rounds. On llvmpipe on
+# the 2-core box under load they landed 0.59 .. 1.35 x pow (three runs of four copies):
+# far more than the rounds' interquartile spread (0.02 .. 0.2), which alone let noise
+# choose between pow and octave_power's literal (0.35 .. 1.06 x pow over 17 runs).
+TIE_FLOOR = 0.1
+TWINS = 3
+
+
+def twin_source(source: str, k: int) -> str:
+    """pow's program text made distinct (a comment), so that it is compiled anew."""
+    return f"{source}// a separately compiled copy of pow's program ({k})\n"
 
 
 CLOCKS = ("cpu", "wall")
@@ -218,13 +240,16 @@ def _dispatch(ctx, prog: Program, buf, groups: int, iters: int, seed: float,
 def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Program | None,
                   *, groups: int = 128, iters: int | None = None, repeats: int = 7,
                   target_ms: float = 15.0, inner: int = 3, clock: str | None = None,
-                  progress=None) -> dict[str, Timing]:
+                  twins: list[Program] = (), progress=None) -> dict[str, Timing]:
     """Time every program side by side; see the module docstring for the method.
 
     iters None: calibrated so that pow (or the first program) takes about target_ms
     above the empty harness. Returns Timing per key, the empty and pow programs included.
+    twins: copies of pow's program, timed alike; every Timing's resolution is the
+    farthest of them from 1.00 x pow (they are not returned).
     """
-    allp = [empty] + ([pow_prog] if pow_prog is not None else []) + list(programs)
+    allp = ([empty] + ([pow_prog] if pow_prog is not None else []) + list(programs)
+            + list(twins))
     keys = [p.key for p in allp]
     if len(set(keys)) != len(keys):
         raise ValueError("duplicate program keys")
@@ -283,6 +308,10 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
         out[k] = Timing(k, statistics.median(rounds), ratio,
                         statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds,
                         checks[k])
+    ratios = [out.pop(t.key).cost_vs_pow for t in twins]
+    far = max((math.inf if r is None else abs(r - 1.0) for r in ratios), default=0.0)
+    for t in out.values():
+        t.resolution = far
     out["_iters"] = iters
     out["_clock"] = clock
     return out
@@ -318,8 +347,10 @@ def _time_lobes(ctx, variants, extra, repeats, target_ms, groups, inner, progres
              for v in variants if v.id != POW.id]
     for key, (src, fn) in (extra or {}).items():
         progs.append(lobe_program(ctx, key, src, fn))
+    twins = [lobe_program(ctx, f"_pow_twin{k}", twin_source(POW.glsl(), k),
+                          POW.function_name, POW.cost_n_range()) for k in range(TWINS)]
     res = time_programs(ctx, progs, empty, pow_prog, groups=groups, repeats=repeats,
-                        target_ms=target_ms, inner=inner, progress=progress)
+                        target_ms=target_ms, inner=inner, twins=twins, progress=progress)
     iters = res.pop("_iters")
     res.pop("_clock", None)
     res["_pow"] = res[POW.id]
@@ -333,12 +364,16 @@ def time_files(ctx, variants: list[Variant], *, repeats: int = 7, target_ms: flo
     rounds, also under the key "_pow"."""
     empty = file_program(ctx, "_empty", empty_file(), (1.0, 1000.0))
 
-    def program(v):
-        return file_program(ctx, v.id, export.build(v.spec()), v.cost_n_range(),
+    def program(v, key=None, twin=None):
+        bf = export.build(v.spec())
+        if twin is not None:
+            bf = dataclasses.replace(bf, shader=twin_source(bf.shader, twin))
+        return file_program(ctx, key or v.id, bf, v.cost_n_range(),
                             params={"divide_by_NdotL": False})
     progs = [program(v) for v in variants if v.id != POW.id]
+    twins = [program(POW, f"_pow_twin{k}", k) for k in range(TWINS)]
     res = time_programs(ctx, progs, empty, program(POW), groups=groups, repeats=repeats,
-                        target_ms=target_ms, inner=inner, progress=progress)
+                        target_ms=target_ms, inner=inner, twins=twins, progress=progress)
     iters = res.pop("_iters")
     res.pop("_clock", None)
     res["_pow"] = res[POW.id]
