@@ -7,6 +7,7 @@ is set (CI), which turns the skip into a failure. Compiles are cached per sessio
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -247,7 +248,7 @@ def test_counts_come_from_the_cache_until_the_compiler_changes(target, tmp_path,
     need(target)
     from brdfexplorer_export import cache
     backend = amd if target in amd.TARGETS else nvidia
-    name = "compile_many" if backend is amd else "sass"
+    name = "compile_many" if backend is amd else "cubin"
     calls = []
     real = getattr(backend, name)
     monkeypatch.setattr(backend, name, lambda *a: calls.append(1) or real(*a))
@@ -309,3 +310,28 @@ def test_amd_compiles_are_wave64():
     r = isa.isa_cost(None, "gfx1100", method="paper_combined", lobe=True)
     assert "exec" in r.assembly or "vcc" in r.assembly or "s_cbranch" in r.assembly
     assert "vcc_lo" not in r.assembly and "exec_lo" not in r.assembly
+
+
+def test_one_nvdisasm_run_lists_each_cubin_as_alone_and_as_its_elf_mode(tmp_path):
+    """The cubins' code laid end to end and disassembled once: every function's
+    instructions are those of nvdisasm's ELF mode on its own cubin, in order, and
+    branch targets are addresses in their own cubin."""
+    need("sm_90")
+    codes = []
+    for method in ("schlick", "paper_combined"):
+        src, _ = isa.cuda_source(isa.Job(method=method, lobe=True))
+        codes.append(nvidia.cubin(src, "sm_90")[0])
+    both = nvidia.disassemble(codes, "sm_90")
+    assert both == [nvidia.disassemble([c], "sm_90")[0] for c in codes]
+    for k, (code, functions) in enumerate(zip(codes, both)):
+        assert set(functions) == {isa.ENTRY, isa.LOBE_FUNCTION}
+        path = tmp_path / f"{k}.cubin"
+        path.write_bytes(code)
+        elf = subprocess.run([nvidia.tools()["nvdisasm"], "-c", str(path)],
+                             capture_output=True, text=True, check=True).stdout
+        ops = [m.group(1).split()[1 if m.group(1).startswith("@") else 0]
+               for m in re.finditer(r"/\*[0-9a-f]{4,}\*/\s+(.*?)\s*;", elf)]
+        ours = [op for fn in (isa.ENTRY, isa.LOBE_FUNCTION) for op, _ in functions[fn]]
+        assert ours == ops
+        calls = [t for op, t in functions[isa.ENTRY] if op.startswith("CALL")]
+        assert calls == [f"CALL.REL.NOINC {16 * len(functions[isa.ENTRY]):#x}"]

@@ -290,12 +290,22 @@ def _nvidia_all(jobs, target) -> list[IsaReport]:
 
     def compile_one(src):
         try:
-            return nvidia.sass(src, target)
+            return nvidia.cubin(src, target)
         except nvidia.CompileError as exc:
             raise BrdfxError(f"the CUDA translation did not compile for {target}: "
                              f"{str(exc).strip()[:2000]}", where[src]) from None
-    got = _compiled(target, version, [src for src, _ in sources],
-                    lambda todo: parallel.map_ordered(compile_one, todo))
+
+    def compile_all(todo):
+        # NVRTC and ptxas side by side; one nvdisasm run for all (its start-up is most
+        # of its time)
+        built = parallel.map_ordered(compile_one, todo)
+        try:
+            listings = nvidia.disassemble([code for code, _ in built], target)
+        except nvidia.CompileError as exc:
+            raise BrdfxError(f"nvdisasm failed for {target}: {str(exc).strip()[:2000]}") \
+                from None
+        return [(functions, regs) for functions, (_, regs) in zip(listings, built)]
+    got = _compiled(target, version, [src for src, _ in sources], compile_all)
     return [_nvidia_report(j, target, got[src], fn, version)
             for (src, fn), j in zip(sources, jobs)]
 

@@ -13,6 +13,7 @@ import importlib.util
 import os
 import re
 import shutil
+import struct
 import subprocess
 import tempfile
 
@@ -112,47 +113,116 @@ def ptx(source: str, sm: str) -> str:
         lib.nvrtcDestroyProgram(ctypes.byref(prog))
 
 
-def sass(source: str, sm: str):
-    """({function: [(opcode, text), ...]}, {function: registers}) of the SASS that
-    ptxas makes of source for sm."""
-    t = tools()
+def cubin(source: str, sm: str) -> tuple[bytes, dict]:
+    """(cubin, {function: registers}) that ptxas makes of source for sm."""
     text = ptx(source, sm)
     with tempfile.TemporaryDirectory(prefix="brdfx-sass-") as d:
-        src, cubin = os.path.join(d, "x.ptx"), os.path.join(d, "x.cubin")
+        src, out = os.path.join(d, "x.ptx"), os.path.join(d, "x.cubin")
         with open(src, "w") as f:
             f.write(text)
-        r = subprocess.run([t["ptxas"], f"-arch={sm}", "-O3", "-v", src, "-o", cubin],
+        r = subprocess.run([tools()["ptxas"], f"-arch={sm}", "-O3", "-v", src, "-o", out],
                            capture_output=True, text=True)
         if r.returncode:
             raise CompileError(r.stderr)
-        regs = _registers(r.stderr)
-        r = subprocess.run([t["nvdisasm"], "-c", cubin], capture_output=True, text=True)
-        if r.returncode:
-            raise CompileError(r.stderr)
-    return _split(r.stdout), regs
+        with open(out, "rb") as f:
+            return f.read(), _registers(r.stderr)
 
 
-_FUNC = re.compile(r"^\s*\.text\.([A-Za-z_$][\w$]*):", re.M)
-# a subroutine inside its kernel's section, `$kernel$function:` (whole-program mode)
-_SUB = re.compile(r"^\s*\$[A-Za-z_]\w*\$([A-Za-z_]\w*):")
-_INSN = re.compile(r"/\*[0-9a-f]{4,}\*/\s+(.*?)\s*;")
+def sass(source: str, sm: str):
+    """({function: [(opcode, text), ...]}, {function: registers}) of the SASS that
+    ptxas makes of source for sm."""
+    code, regs = cubin(source, sm)
+    return disassemble([code], sm)[0], regs
 
 
-def _split(disasm: str) -> dict:
-    out, cur = {}, None
-    for line in disasm.splitlines():
-        m = _FUNC.match(line) or _SUB.match(line)
-        if m:
-            cur = out.setdefault(m.group(1), [])
-            continue
+def disassemble(cubins: list[bytes], sm: str) -> list[dict]:
+    """{function: [(opcode, text), ...]} of each cubin, by one nvdisasm run.
+
+    nvdisasm spends about a second starting (1.3 s of CPU on the 2-core box, whatever
+    the input), so the code sections of every cubin go end to end into one raw
+    instruction binary (`--binary SM90`), and each function is the address range its
+    ELF symbol gives: a kernel up to its first subroutine, a subroutine
+    (`$kernel$function`, after the kernel's EXIT in whole-program mode) to the next or
+    to its section's end, padding included. The instructions are those of nvdisasm's
+    ELF mode; branch and call targets print as addresses instead of labels."""
+    blob, ranges = bytearray(), []
+    for data in cubins:
+        ranges.append((len(blob), {name: (len(blob) + lo, len(blob) + hi)
+                                   for name, lo, hi in _functions(data)}))
+        blob += b"".join(_code_sections(data))
+    with tempfile.TemporaryDirectory(prefix="brdfx-sass-") as d:
+        path = os.path.join(d, "code.bin")
+        with open(path, "wb") as f:
+            f.write(blob)
+        r = subprocess.run([tools()["nvdisasm"], "--binary", "SM" + sm[3:], path],
+                           capture_output=True, text=True)
+    if r.returncode:
+        raise CompileError(r.stderr)
+    at = {}
+    for line in r.stdout.splitlines():
         m = _INSN.search(line)
-        if m and cur is not None:
-            text = m.group(1)
+        if m:
+            text = m.group(2)
             words = text.split()
             # a predicate guard (@P0, @!PT) comes before the opcode
             op = words[1] if words[0].startswith("@") and len(words) > 1 else words[0]
-            cur.append((op, text))
-    return out
+            at[int(m.group(1), 16)] = (op, text)
+    return [{name: [_relative(*at[a], base) for a in range(lo, hi, _INSN_BYTES) if a in at]
+             for name, (lo, hi) in functions.items()} for base, functions in ranges]
+
+
+def _relative(op: str, text: str, base: int) -> tuple[str, str]:
+    """A branch or call target as an address in its own cubin's code, not the blob's."""
+    if op.split(".")[0] in _TARGETED:
+        text = _TARGET.sub(lambda m: hex(int(m.group(1), 16) - base), text)
+    return op, text
+
+
+_TARGETED = {"BRA", "BRX", "JMP", "JMX", "CALL", "RET", "BSSY"}
+_TARGET = re.compile(r"\b0x([0-9a-f]+)$")
+_INSN = re.compile(r"/\*([0-9a-f]{4,})\*/\s+(.*?)\s*;")
+_INSN_BYTES = 16          # every instruction of sm_70 and later
+
+
+def _elf_sections(data: bytes) -> list[tuple[str, int, bytes, tuple]]:
+    """(name, type, contents, header) of each section of an ELF64 little-endian file."""
+    shoff, = struct.unpack_from("<Q", data, 0x28)
+    entsize, count, names = struct.unpack_from("<HHH", data, 0x3A)
+    heads = [struct.unpack_from("<IIQQQQIIQQ", data, shoff + i * entsize)
+             for i in range(count)]
+    strings = heads[names][4]
+
+    def name(off):
+        return data[strings + off:data.index(b"\0", strings + off)].decode()
+    return [(name(h[0]), h[1], data[h[4]:h[4] + h[5]], h) for h in heads]
+
+
+def _code_sections(data: bytes) -> list[bytes]:
+    return [body for name, _, body, _ in _elf_sections(data) if name.startswith(".text.")]
+
+
+def _functions(data: bytes):
+    """(function, start, end) byte offsets in the code sections laid end to end."""
+    sections = _elf_sections(data)
+    base, offset = {}, 0
+    for i, (name, _, body, _) in enumerate(sections):
+        if name.startswith(".text."):
+            base[i], offset = offset, offset + len(body)
+    starts = {}                                        # section -> [(value, name)]
+    for name, kind, body, head in sections:
+        if kind != 2:                                  # SHT_SYMTAB
+            continue
+        strtab = sections[head[6]][3][4]
+        for k in range(len(body) // 24):
+            off, info, _, shndx, value, _ = struct.unpack_from("<IBBHQQ", body, 24 * k)
+            if info & 0xF == 2 and shndx in base:      # STT_FUNC in a code section
+                sym = data[strtab + off:data.index(b"\0", strtab + off)].decode()
+                starts.setdefault(shndx, []).append((value, sym.split("$")[-1]))
+    for shndx, found in starts.items():
+        found.sort()
+        ends = [v for v, _ in found[1:]] + [len(sections[shndx][2])]
+        for (value, name), end in zip(found, ends):
+            yield name, base[shndx] + value, base[shndx] + end
 
 
 def _registers(log: str) -> dict:
