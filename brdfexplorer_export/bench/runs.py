@@ -166,13 +166,16 @@ def _timed(target, allv, prim, quick, repeats, progress) -> dict:
     ctx = gl.device(target)
     renderer = gl.renderer(ctx)
     stage(f"{renderer}: timing {len(allv)} lobe variants side by side ({repeats} rounds)")
-    inner = 3 if quick else 5
+    # quick: shorter dispatches, best of 2; the twins' resolution (timing.py) says
+    # what that costs in precision, and the choice treats what it cannot tell apart as
+    # a tie
+    inner = 2 if quick else 5
     lobe_t, lobe_iters = timing.time_lobes(ctx, allv, repeats=repeats,
-                                          target_ms=8.0 if quick else 12.0,
+                                          target_ms=5.0 if quick else 12.0,
                                           inner=inner, progress=progress)
     stage(f"timing {len(prim)} exported files whole")
     file_t, file_iters = timing.time_files(ctx, prim, repeats=repeats,
-                                          target_ms=6.0 if quick else 12.0,
+                                          target_ms=4.0 if quick else 12.0,
                                           inner=inner, progress=progress)
     return {"ctx": ctx, "renderer": renderer, "f32": accuracy.GLLobe(ctx),
             "f64": accuracy.float64_evaluator(), "lobe_t": lobe_t, "lobe_iters": lobe_iters,
