@@ -30,6 +30,7 @@ Precision: highp float and int, the float32 of BRDF Explorer's GPU shaders.
 """
 from __future__ import annotations
 
+import functools
 import re
 import shutil
 import subprocess
@@ -276,13 +277,29 @@ def source(brdf, loop_cap: int = LOOP_CAP) -> str:
 def check_compiles(shader: str, path=None) -> None:
     """BrdfxError naming path when glslangValidator (Debian glslang-tools) refuses the
     fragment shader text; nothing when it accepts it or is not installed (the browser
-    then reports a failed compile on the page, per file)."""
+    then reports a failed compile on the page, per file). The verdict is kept in the
+    result cache under the text and glslang's version."""
     tool = shutil.which("glslangValidator")
     if tool is None:
         return
+    from ... import cache
+    error = cache.get_or_compute("glsles-check", (_glslang_version(tool), shader),
+                                 lambda: _glslang_error(tool, shader))
+    if error:
+        raise BrdfxError("the GLSL ES translation does not compile (glslang): " + error,
+                         path)
+
+
+@functools.cache
+def _glslang_version(tool: str) -> str:
+    return subprocess.run([tool, "--version"], capture_output=True, text=True).stdout
+
+
+def _glslang_error(tool: str, shader: str) -> str:
+    """glslang's first error for the fragment shader, "" when it compiles."""
     r = subprocess.run([tool, "--stdin", "-S", "frag"], input=shader, capture_output=True,
                        text=True)
-    if r.returncode:
-        errors = [ln for ln in r.stdout.splitlines() if ln.startswith("ERROR")]
-        raise BrdfxError("the GLSL ES translation does not compile (glslang): "
-                         + (errors[0] if errors else r.stdout.strip()[-300:]), path)
+    if not r.returncode:
+        return ""
+    errors = [ln for ln in r.stdout.splitlines() if ln.startswith("ERROR")]
+    return errors[0] if errors else r.stdout.strip()[-300:]

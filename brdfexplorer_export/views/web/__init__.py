@@ -18,7 +18,7 @@ import os
 import re
 from importlib import resources
 
-from ... import outputs
+from ... import outputs, parallel
 from ...version import __version__
 from ...errors import BrdfxError
 from ...glsl import program as glsl_program
@@ -58,7 +58,8 @@ def display_names(paths) -> list[str]:
 
 
 def file_data(path, name: str) -> dict:
-    """What the page needs of one .brdf: parameters, comments, the shader."""
+    """What the page needs of one .brdf: parameters, comments, the shader (which
+    page_data has glslang check)."""
     brdf = glsl_program.load(os.fspath(path))
     es = glsles.emit(brdf)
     params = []
@@ -67,15 +68,19 @@ def file_data(path, name: str) -> dict:
                        "default": list(p.default) if p.kind == "color" else p.default,
                        "uniform": es.uniforms[p.name]})
     shader = fragment_shader(es)
-    glsles.check_compiles(shader, brdf.path)   # a page that cannot draw: an error now
     return {"name": name, "params": params, "comments": list(brdf.file.comments),
             "shader": shader, "loopCap": es.loop_cap}
 
 
 def page_data(paths) -> dict:
+    files = [file_data(p, n) for p, n in zip(paths, display_names(paths))]
+    # a page that cannot draw is an error now; glslang's checks (a process each) run
+    # side by side, the first file refused in order is the one named
+    parallel.map_ordered(lambda fp: glsles.check_compiles(fp[0]["shader"], fp[1]),
+                         list(zip(files, paths)))
     return {
         "generator": GENERATOR,
-        "files": [file_data(p, n) for p, n in zip(paths, display_names(paths))],
+        "files": files,
         "colors": list(COLORS),
         "geometry": {"luminance": list(geometry.LUMINANCE),
                      "masks": {k: list(v) for k, v in geometry.MASKS.items()},
