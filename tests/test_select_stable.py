@@ -86,10 +86,10 @@ def test_twins_give_every_timing_the_run_resolution(ctx):
                                repeats=3, target_ms=2.0, groups=16, inner=1)
     assert not any(k.startswith("_pow_twin") for k in res)        # measured, not shown
     found = {t.resolution for t in res.values()}
-    assert len(found) == 1 and found.pop() >= 0.0
+    assert len(found) == 1 and found.pop() >= timing.TIE_FLOOR["cpu"]   # llvmpipe
     t, pow_ns = res["schlick"], res["_pow"].cost_ns
     entry = t.cost_entry(pow_ns)
-    assert entry["tie"] == max(t.spread_ns / pow_ns, t.resolution, timing.TIE_FLOOR)
+    assert entry["tie"] == max(t.spread_ns / pow_ns, t.resolution)
     assert "copy of pow" in timing.twin_source("x", 1) and timing.twin_source("x", 1) != \
         timing.twin_source("x", 2)
 

@@ -23,8 +23,9 @@ The method (every choice is there to measure throughput, not a compiler's clever
   pow is `blinn_phong`'s own program (its exported file at the file level), so
   blinn_phong is exactly 1.00 x pow and "x pow" means one thing everywhere;
 - the resolution: copies of pow's program, compiled apart, are timed in the same rounds;
-  costs closer than the farthest copy from 1.00 x pow (or than the rounds' spread, or
-  TIE_FLOOR) are a tie, which the selection breaks by a stated order, not by noise.
+  costs closer than the farthest copy from 1.00 x pow (at least TIE_FLOOR, and at
+  least the rounds' spread) are a tie, which the selection breaks by a stated order,
+  not by noise.
 
 Two levels: the lobe function alone, f(c, n), and each exported .brdf whole (its
 BRDF(L, V, N, X, Y) over hemisphere samples, the file's uniforms at their defaults and
@@ -177,25 +178,27 @@ class Timing:
     spread_ns: float               # (p75 - p25) of the per-round costs
     rounds: list[float]            # the per-round costs, ns
     checksum: float
-    resolution: float = 0.0        # x pow: how far copies of pow's code landed (below)
+    resolution: float = 0.0        # x pow: what the run cannot tell apart (TIE_FLOOR)
 
     def cost_entry(self, pow_ns: float) -> dict:
         """This timing as a cost entry of the one form (bench/counted.py's docstring):
         relative to pow, the resolution is the larger of the interquartile spread, the
-        twins' distance from pow in the same rounds and TIE_FLOOR."""
+        run's resolution (the twins, at least TIE_FLOOR)."""
         spread = self.spread_ns / pow_ns if pow_ns > 0 else math.inf
         return {"vs_pow": self.cost_vs_pow, "ns": self.cost_ns,
-                "tie": max(spread, self.resolution, TIE_FLOOR), "timed": True}
+                "tie": max(spread, self.resolution), "timed": True}
 
 
-# Two timed costs closer than this (x pow) are a tie: a tenth of pow's cost decides no
-# choice of lobe. Above it the run's own resolution counts: TWINS separately compiled
-# copies of pow's own code are timed beside the others, and the farthest of them from
-# pow says how far apart two compiles of one code land in these rounds. On llvmpipe on
-# the 2-core box under load they landed 0.59 .. 1.35 x pow (three runs of four copies):
-# far more than the rounds' interquartile spread (0.02 .. 0.2), which alone let noise
-# choose between pow and octave_power's literal (0.35 .. 1.06 x pow over 17 runs).
-TIE_FLOOR = 0.1
+# Two timed costs closer than the resolution (x pow) are a tie. The run measures its
+# own: TWINS separately compiled copies of pow's own code are timed beside the others,
+# and the farthest of them from 1.00 x pow says how far apart two compiles of one code
+# land in these rounds. On llvmpipe on the 2-core box under load the copies landed
+# 0.59 .. 1.35 x pow (three runs of four copies), far more than the rounds'
+# interquartile spread (0.02 .. 0.2), which alone let noise choose between pow and
+# octave_power's literal (0.35 .. 1.06 x pow over 17 runs); three copies see less than
+# the whole of that, so a software renderer's resolution is never under 0.35 x pow. A
+# GPU's (wall clock): at least a tenth of pow, no GPU figure yet.
+TIE_FLOOR = {"cpu": 0.35, "wall": 0.1}
 TWINS = 3
 
 
@@ -246,7 +249,7 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
     iters None: calibrated so that pow (or the first program) takes about target_ms
     above the empty harness. Returns Timing per key, the empty and pow programs included.
     twins: copies of pow's program, timed alike; every Timing's resolution is the
-    farthest of them from 1.00 x pow (they are not returned).
+    farthest of them from 1.00 x pow, at least TIE_FLOOR (they are not returned).
     """
     allp = ([empty] + ([pow_prog] if pow_prog is not None else []) + list(programs)
             + list(twins))
@@ -309,7 +312,9 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
                         statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds,
                         checks[k])
     ratios = [out.pop(t.key).cost_vs_pow for t in twins]
-    far = max((math.inf if r is None else abs(r - 1.0) for r in ratios), default=0.0)
+    far = max((math.inf if r is None else abs(r - 1.0) for r in ratios),
+              default=0.0) if twins else 0.0
+    far = max(far, TIE_FLOOR[clock]) if twins else far
     for t in out.values():
         t.resolution = far
     out["_iters"] = iters
