@@ -39,6 +39,7 @@ from .minimax import nonlinear_minimax
 
 KINDS = ("exp2", "sq", "rcp")
 LN2 = math.log(2.0)
+SCALAR_BUDGET, SCALAR_MOST, SCALAR_WIDTH = 2 ** 12, 256, 1e-12    # _fit_scalar's search
 _NAME = re.compile(r"^fit_(exp2|sq|rcp)_d([1-5])(?:_k([0-9]|1[0-2]))?$")
 
 
@@ -105,17 +106,33 @@ def evaluate(member: Member, coeffs, s, n=None, closed: bool = False, jacobian=T
     """(f, df/dcoeffs or False) of the member at s (float64); n only for closed-form
     constants."""
     V = _columns(member, np.asarray(s, dtype=np.float64), n, closed)
-    P = V @ np.asarray(coeffs, dtype=np.float64)
+    f, slope = lobe(member, V @ np.asarray(coeffs, dtype=np.float64), jacobian)
+    return f, jacobian and slope[:, None] * V
+
+
+def lobe(member: Member, P, derivative: bool = False):
+    """(f, df/dP or False): the member's lobe at P, its polynomial's value (any shape)."""
     M = member.power
     if member.kind == "exp2":
         f = np.exp2(np.minimum(P, 0.0))
-        return f, jacobian and (f * LN2 * (P < 0.0))[:, None] * V
+        return f, derivative and f * LN2 * (P < 0.0)
     if member.kind == "sq":
-        p = np.clip(1.0 + P, 0.0, 1.0)
-        inside = (1.0 + P > 0.0) & (1.0 + P < 1.0)
-        return p ** M, jacobian and (M * p ** (M - 1) * inside)[:, None] * V
+        p = np.minimum(np.maximum(1.0 + P, 0.0), 1.0)
+        f = _squarings(p, member.k)
+        if not derivative:
+            return f, False
+        inside = (p > 0.0) & (p < 1.0)             # p^(M-1) = p^M / p where p > 0
+        return f, M * np.divide(f, p, out=np.zeros_like(p), where=inside)
     r = 1.0 / np.maximum(1.0 + P, 1e-30)
-    return r ** M, jacobian and (-M * r ** (M + 1))[:, None] * V
+    f = _squarings(r, member.k)
+    return f, derivative and -M * f * r
+
+
+def _squarings(p, k: int):
+    """p^(2^k) by k squarings, as the shader computes it (and far cheaper than pow)."""
+    for _ in range(k):
+        p = p * p
+    return p
 
 
 def _starts(member: Member, n: float | None) -> list[np.ndarray]:
@@ -150,27 +167,37 @@ def _fit(member: Member, s, n_of_s, target, starts, closed: bool):
 
 
 def _fit_scalar(member: Member, s, n_of_s, target, x0: float, closed: bool):
-    """One coefficient: golden-section search of the maximum error over [x0/8, 8 x0]
-    (the error is unimodal in it: a steeper or shallower lobe only grows one side)."""
-    def err(x):
-        f = evaluate(member, [x], s, n_of_s, closed, jacobian=False)[0]
-        return float(np.abs(f - target).max())
+    """One coefficient x: every point's value is monotone in it, so the largest residual
+    U(x) = max (f - target) and D(x) = -min (f - target) move in opposite directions, and
+    the maximum error max(U, D) is least where they cross. Trial values of x, evaluated
+    in one (trials x points) array, bracket that crossing in one of their intervals;
+    each round searches that interval, from [x0/8, 8 x0] down to a width of 1e-12 x0 (the
+    golden section's 56 sequential steps stopped at 1.6e-11 x0).
+
+    A point that can no longer give U or D anywhere in the bracket (its residual, lying
+    between its values at the bracket's ends, stays inside the least U and D there) is
+    dropped: after a round or two only the few points that set the error are left, and
+    the rounds get more trials (SCALAR_BUDGET values in all) and shrink the bracket a
+    thousandfold, with U and D still exact."""
+    base = _columns(member, s, n_of_s, closed)[:, 0]   # the polynomial is x * base
     lo, hi = sorted((x0 / 8.0, x0 * 8.0))
-    g = (math.sqrt(5.0) - 1.0) / 2.0
-    a, b = hi - g * (hi - lo), lo + g * (hi - lo)
-    ea, eb = err(a), err(b)
-    for _ in range(56):   # the bracket shrinks to 64 x0 * 0.618^56, 1e-10 of x0
-        if ea <= eb:
-            hi, b, eb = b, a, ea
-            a = hi - g * (hi - lo)
-            ea = err(a)
-        else:
-            lo, a, ea = a, b, eb
-            b = lo + g * (hi - lo)
-            eb = err(b)
-    x = a if ea <= eb else b
-    e0 = err(x0)
-    return (np.array([x]), min(ea, eb)) if min(ea, eb) <= e0 else (np.array([x0]), e0)
+    best_x, best_e = x0, float(np.abs(lobe(member, x0 * base)[0] - target).max())
+    while hi - lo > SCALAR_WIDTH * abs(x0):
+        trials = min(max(SCALAR_BUDGET // base.size, 16), SCALAR_MOST) + 1
+        xs = lo + (hi - lo) / (trials - 1) * np.arange(trials)
+        R = lobe(member, xs[:, None] * base)[0] - target
+        U, D = R.max(axis=1), -R.min(axis=1)
+        e = np.maximum(U, D)
+        at = int(np.argmin(e))
+        if e[at] < best_e:
+            best_x, best_e = float(xs[at]), float(e[at])
+        rising = (U - D) * np.sign(U[-1] - U[0])    # oriented to grow with the index
+        i = min(max(int(np.count_nonzero(rising <= 0.0)) - 1, 0), trials - 2)
+        lo, hi = xs[i], xs[i + 1]
+        ends = R[i:i + 2]
+        keep = (ends.max(axis=0) >= U[i:i + 2].min()) | (ends.min(axis=0) <= -D[i:i + 2].min())
+        base, target = base[keep], target[keep]
+    return np.array([best_x]), best_e
 
 
 def _key(member: Member, *ns) -> tuple:
@@ -217,7 +244,7 @@ def reference(member: Member, c, n) -> np.ndarray:
     for value in np.unique(n):
         mask = n == value
         coeffs, _ = fit_at(member, float(value))
-        out[mask] = evaluate(member, coeffs, 1.0 - c[mask])[0]
+        out[mask] = evaluate(member, coeffs, 1.0 - c[mask], jacobian=False)[0]
     return out
 
 
