@@ -16,18 +16,88 @@ from brdfexplorer_export.brdf import export
 from brdfexplorer_export.cli import main
 from brdfexplorer_export.errors import BrdfxError
 from brdfexplorer_export.lobes import fitted
+from brdfexplorer_export.lobes import minimax
 from brdfexplorer_export.lobes.minimax import linear_minimax
 
 TOL = 0.5 / 255
 
 
-def test_linear_minimax_equioscillates():
-    # best line to exp on [0, 1]: the classical error (e - 1)/2 - ... ~ 0.1059
-    x = np.linspace(0.0, 1.0, 2001)
-    coef, err = linear_minimax(np.stack([np.ones_like(x), x], 1), np.exp(x), iters=500)
-    assert abs(err - 0.10593) < 2e-4
-    r = np.stack([np.ones_like(x), x], 1) @ coef - np.exp(x)
-    assert abs(r[0] - r[-1]) < 1e-3 and r[0] * r[len(r) // 2] < 0
+def _best_line_to_exp():
+    """The best line to exp on [0, 1], known in closed form: slope e - 1, the error
+    levelled at 0, xi = ln(e - 1) and 1, h = (2 - e + (e - 1) ln(e - 1)) / 2."""
+    slope = math.e - 1.0
+    xi = math.log(slope)
+    h = (2.0 - math.e + slope * xi) / 2.0
+    x = np.union1d(np.linspace(0.0, 1.0, 2001), [xi])   # the optimum's points on the grid
+    return x, np.stack([np.ones_like(x), x], 1), np.exp(x), (1.0 - h, slope), h
+
+
+def test_exchange_reaches_the_best_line_to_exp():
+    x, A, b, coef_true, h = _best_line_to_exp()
+    coef, err = linear_minimax(A, b)
+    assert abs(err - h) < 1e-12 and np.allclose(coef, coef_true, atol=1e-12)
+    r = b - A @ coef        # equioscillation: +h, -h, +h at 0, xi, 1
+    assert np.allclose(r[[0, np.argmin(r), -1]], [h, -h, h], atol=1e-12)
+
+
+def test_exchange_reaches_the_best_quadratic_to_abs():
+    """|x| on [-1, 1] by a quadratic: x^2 + 1/8, the error 1/8 at 0, +-1/sqrt 2, +-1
+    (five points, one more than the three unknowns need: the optimum is not unique in
+    its reference, and the exchange must still stop there)."""
+    x = np.union1d(np.linspace(-1.0, 1.0, 2001), [-0.5 ** 0.5, 0.5 ** 0.5])
+    A = np.stack([np.ones_like(x), x, x * x], 1)
+    coef, err = linear_minimax(A, np.abs(x))
+    assert abs(err - 0.125) < 1e-12 and np.allclose(coef, [0.125, 0.0, 1.0], atol=1e-12)
+    # the exchange itself converged (Lawson, the fallback, levels to 1e-4 only)
+    scale = np.sqrt((A * A).sum(0))
+    assert minimax.exchange(A / scale, np.abs(x))[2] is not None
+
+
+def test_singular_exchange_falls_back_to_lawson(monkeypatch):
+    """A rank-deficient A (a column twice): no regular reference exists, the exchange
+    says so, and Lawson's algorithm gives the optimum (levelled to its 1e-4)."""
+    x, A, b, _, h = _best_line_to_exp()
+    A = np.column_stack([A, A[:, 1]])
+    assert minimax.exchange(A / np.sqrt((A * A).sum(0)), b)[2] is None
+    calls = []
+    real = minimax._lawson
+    monkeypatch.setattr(minimax, "_lawson", lambda *a: calls.append(1) or real(*a))
+    coef, err = linear_minimax(A, b, iters=500)
+    assert calls and h <= err <= h * (1 + 1e-3)
+    assert np.abs(A @ coef - b).max() == pytest.approx(err, rel=1e-12)
+
+
+@pytest.mark.parametrize("member,n", [(("sq", 1, 5), 3.0), (("sq", 1, 5), 18.0),
+                                      (("sq", 1, 5), 256.0), (("sq", 1, 1), 100.0),
+                                      (("exp2", 1, 0), 10.0), (("rcp", 1, 2), 40.0),
+                                      (("sq", 1, 3), None)])
+def test_one_coefficient_search_beats_a_dense_scan(member, n, monkeypatch):
+    """The zooming grid search ends no worse than the best of 4001 values over the
+    whole bracket [x0/8, 8 x0], in a handful of rounds (the golden section took 57
+    sequential evaluations); n None: the closed form over n = 1 .. 256."""
+    m = fitted.Member(*member)
+    if n is None:
+        ns = np.geomspace(1.0, 256.0, 24)
+        s = np.concatenate([fitted.fit_grid(v, 300) for v in ns])
+        n_of_s = np.repeat(ns, [fitted.fit_grid(v, 300).size for v in ns])
+        x0 = fitted._starts(m, None)[0][0]
+    else:
+        s, n_of_s = fitted.fit_grid(n), None
+        x0 = fitted._starts(m, n)[0][0]
+    target = (1.0 - s) ** (n if n_of_s is None else n_of_s)
+    rounds = []
+    real = fitted.lobe
+    monkeypatch.setattr(fitted, "lobe", lambda *a: rounds.append(1) or real(*a))
+    (x,), err = fitted._fit_scalar(m, s, n_of_s, target, x0, n_of_s is not None)
+    monkeypatch.undo()
+    assert len(rounds) <= 12
+    scan = np.linspace(*sorted((x0 / 8.0, 8.0 * x0)), 4001)
+    closed = n_of_s is not None
+    errors = [np.abs(fitted.evaluate(m, part[None, :], s, n_of_s, closed, jacobian=False)[0]
+                     - target[:, None]).max(axis=0) for part in np.array_split(scan, 40)]
+    assert err <= np.concatenate(errors).min()
+    assert err == np.abs(fitted.evaluate(m, [x], s, n_of_s, closed, jacobian=False)[0]
+                         - target).max()
 
 
 def test_names_round_trip_and_reject():
