@@ -200,13 +200,8 @@ def _fit_scalar(member: Member, s, n_of_s, target, x0: float, closed: bool):
     return np.array([best_x]), best_e
 
 
-# in every fit's cache key: a change of the fitting method misses on the entries kept
-# by the last one, as a change of version does
-METHOD = "exchange-1"
-
-
 def _key(member: Member, *ns) -> tuple:
-    return (METHOD, member.kind, member.degree, member.k) + tuple(float(n) for n in ns)
+    return (member.kind, member.degree, member.k) + tuple(float(n) for n in ns)
 
 
 @functools.lru_cache(maxsize=4096)
