@@ -185,7 +185,10 @@ def _fit_scalar(member: Member, s, n_of_s, target, x0: float, closed: bool):
     while hi - lo > SCALAR_WIDTH * abs(x0):
         trials = min(max(SCALAR_BUDGET // base.size, 16), SCALAR_MOST) + 1
         xs = lo + (hi - lo) / (trials - 1) * np.arange(trials)
-        R = lobe(member, xs[:, None] * base)[0] - target
+        # (trials x points), laid out with the longer axis contiguous: numpy reduces
+        # slowly along a short contiguous axis (the last rounds: 2 points, many trials)
+        P = xs[:, None] * base if base.size >= trials else (base[:, None] * xs).T
+        R = lobe(member, P)[0] - target
         U, D = R.max(axis=1), -R.min(axis=1)
         e = np.maximum(U, D)
         at = int(np.argmin(e))
