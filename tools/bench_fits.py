@@ -2,18 +2,22 @@
 """The minimax fits, old against new: max error and CPU time per case, side by side.
 
 The old implementation is `lobes/minimax.py` and `lobes/fitted.py` as committed at a git
-ref (default main), loaded into temporary modules; the new one is the working tree's.
+ref (default 1fc2ebb, the last with Lawson's algorithm alone and the golden-section
+search), loaded into temporary modules; the new one is the working tree's.
 Both run uncached (`fitted._fit_range` / `_fit_at`) in this process, timed by
 `time.process_time()`. Cases: every member of lobes.FITTED_CANDIDATES and the
 Beaudoin-Guardado members, as select delivers them: closed form over 1..256, 1..1000,
 1..10000; literal at n = 1, 10, 25, 100, 256, 1000, 10000; BG's table over 1..256.
-A case passes when new error <= old error * (1 + 1e-3). Usage:
+A case passes when new error <= old error * (1 + 1e-3); a table's entries are compared
+one by one too (an entry can differ by float64 rounding, 1e-15: the lobe's power is now
+k squarings, as the shader computes it, where it was pow). Usage:
   python tools/bench_fits.py [--old REF] [--quick]
 (--quick: the select --n-range 1 256 cases only: closed forms over 1..256, BG's table.)
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import subprocess
 import sys
@@ -51,17 +55,17 @@ def old_modules(ref: str) -> types.ModuleType:
 
 def cases(quick: bool):
     """(label, member (kind, degree, k), how, args)."""
-    bg = {(m.kind, m.degree, m.k) for m in (lobes._bg_member(n) for n in (256.0,))}
-    members = [(m.kind, m.degree, m.k) for m in map(fitted.parse, lobes.FITTED_CANDIDATES)]
-    closed = members + sorted(bg - set(members))
+    def bg(n):                       # Beaudoin-Guardado's member at n (m from n)
+        return dataclasses.astuple(lobes._bg_member(n))
+    members = [dataclasses.astuple(fitted.parse(name)) for name in lobes.FITTED_CANDIDATES]
     for lo, hi in RANGES[:1] if quick else RANGES:
-        for key in closed:
+        for key in members + [bg(hi)]:
             yield f"closed {lo:g}..{hi:g}", key, "range", (lo, hi)
     if not quick:
         for n in LITERALS:
-            for key in members + [tuple(vars(lobes._bg_member(n)).values())]:
+            for key in members + [bg(n)]:
                 yield f"literal n={n:g}", key, "at", (n,)
-    yield "table 1..256", tuple(vars(lobes._bg_member(256.0)).values()), "table", (1, 256)
+    yield "table 1..256", bg(256.0), "table", (1, 256)
 
 
 def run(module, key, how, args):
@@ -79,7 +83,7 @@ def run(module, key, how, args):
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--old", default="main", help="git ref of the old implementation")
+    ap.add_argument("--old", default="1fc2ebb", help="git ref of the old implementation")
     ap.add_argument("--quick", action="store_true")
     opts = ap.parse_args()
     old = old_modules(opts.old)

@@ -80,6 +80,8 @@ def exchange(A, b, reference=None, *, steps: int | None = None):
         r = b - A @ x
         j = int(np.argmax(np.abs(r)))
         e = float(abs(r[j]))
+        if not np.isfinite(e):
+            return x, np.inf, None
         if e <= h * (1.0 + 1e-10) + 1e-15 * bscale:
             return x, e, idx
         s = 1.0 if r[j] > 0.0 else -1.0
