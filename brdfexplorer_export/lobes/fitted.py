@@ -177,8 +177,8 @@ def _fit_scalar(member: Member, s, n_of_s, target, x0: float, closed: bool):
     A point that can no longer give U or D anywhere in the bracket (its residual, lying
     between its values at the bracket's ends, stays inside the least U and D there) is
     dropped: after a round or two only the few points that set the error are left, and
-    the rounds get more trials (SCALAR_BUDGET values in all) and shrink the bracket a
-    thousandfold, with U and D still exact."""
+    the rounds take more trials (about SCALAR_BUDGET residuals a round, at most
+    SCALAR_MOST trials) and shrink the bracket up to 256-fold, with U and D still exact."""
     base = _columns(member, s, n_of_s, closed)[:, 0]   # the polynomial is x * base
     lo, hi = sorted((x0 / 8.0, x0 * 8.0))
     best_x, best_e = x0, float(np.abs(lobe(member, x0 * base)[0] - target).max())
@@ -198,7 +198,8 @@ def _fit_scalar(member: Member, s, n_of_s, target, x0: float, closed: bool):
         i = min(max(int(np.count_nonzero(rising <= 0.0)) - 1, 0), trials - 2)
         lo, hi = xs[i], xs[i + 1]
         ends = R[i:i + 2]
-        keep = (ends.max(axis=0) >= U[i:i + 2].min()) | (ends.min(axis=0) <= -D[i:i + 2].min())
+        keep = ((ends.max(axis=0) >= U[i:i + 2].min())
+                | (ends.min(axis=0) <= -D[i:i + 2].min()))
         base, target = base[keep], target[keep]
     return np.array([best_x]), best_e
 

@@ -8,13 +8,14 @@ Two layers:
   reference of m + 1 points with signs; each step solves (m + 1)-square systems and
   swaps in the point of largest residual, the levelled reference error rises
   monotonically, and it stops at the true optimum (no point beyond the levelled error).
-  A singular reference (rank-deficient A, a non-Haar system) or a step count past the
-  cap (cycling on a degenerate reference) falls back to Lawson's algorithm
-  (iteratively reweighted least squares, w_i <- w_i |r_i|, which converges to the
-  minimax for any A, slowly); the better of the two is returned.
+  A singular reference (a rank-deficient A; a non-Haar system may lead to one) or a
+  step count past the cap (cycling on a degenerate reference) falls back to Lawson's
+  algorithm (iteratively reweighted least squares, w_i <- w_i |r_i|, which converges
+  to the minimax for any A, slowly); the better of the two is returned.
 - `nonlinear_minimax(model, x0, target)`: max |model(x) - target| minimised by
   Gauss-Newton steps, each the linear minimax of the model's Jacobian against the
-  residual, with step halving so the true maximum error never grows.
+  residual (the exchange started from the last step's reference), with step halving
+  so the true maximum error never grows.
 
 Accuracy needs are modest (fits must beat 0.5/255 with margin, and every coefficient
 is checked afterwards in float32 as compiled), so no LP solver (scipy) is needed.
@@ -90,7 +91,9 @@ def exchange(A, b, reference=None, *, steps: int | None = None):
             lam, d = np.linalg.solve(M, np.stack([unit, col], axis=1)).T
         except np.linalg.LinAlgError:
             return x, e, None
-        ok = d > 1e-13 * np.abs(d).max()
+        ok = d > 1e-13 * np.abs(d).max()    # some d > 0: sum d = 1 (the last row)
+        if not ok.any():
+            return x, e, None
         k = int(np.flatnonzero(ok)[np.argmin(np.maximum(lam[ok], 0.0) / d[ok])])
         idx[k], M[:, k], c[k] = j, col, s * b[j]
     return x, e, None
