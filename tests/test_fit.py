@@ -53,6 +53,22 @@ def test_exchange_reaches_the_best_quadratic_to_abs():
     assert minimax.exchange(A / scale, np.abs(x))[2] is not None
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_exchange_optimum_has_its_dual_certificate(seed):
+    """Random problems (no Haar condition): the final reference's weights are >= 0 and
+    sum lam_k s_k A_k = 0, so h = sum lam_k s_k b_k bounds every x's error from below
+    (weak duality); the exchange's error equals it, so its x is optimal."""
+    rng = np.random.default_rng(seed)
+    m = 1 + seed % 5
+    A, b = rng.normal(size=(300, m)), rng.normal(size=300)
+    x, e, ref = minimax.exchange(A, b)
+    assert ref is not None and np.abs(A @ x - b).max() == e
+    s = np.sign(b - A @ x)[ref]
+    lam = np.linalg.solve(np.vstack([(s[:, None] * A[ref]).T, np.ones(m + 1)]),
+                          np.eye(m + 1)[m])
+    assert lam.min() >= -1e-12 and abs(lam @ (s * b[ref]) - e) <= 1e-9 * e
+
+
 def test_singular_exchange_falls_back_to_lawson(monkeypatch):
     """A rank-deficient A (a column twice): no regular reference exists, the exchange
     says so, and Lawson's algorithm gives the optimum (levelled to its 1e-4)."""
