@@ -156,14 +156,16 @@ class Store:
             try:
                 db.execute("PRAGMA journal_mode=WAL")
                 db.execute("PRAGMA synchronous=NORMAL")
-                version = db.execute("PRAGMA user_version").fetchone()[0]
-                if version != SCHEMA:
+                if db.execute("PRAGMA user_version").fetchone()[0] != SCHEMA:
                     # another schema (an older brdfx, or a new file): its entries mean
-                    # other things; start this schema's table afresh
+                    # other things; start this schema's table afresh. Asked again
+                    # under the write lock: a second process that saw the new file too
+                    # must not drop the table the first has made and begun to fill
                     db.execute("BEGIN IMMEDIATE")
-                    db.execute("DROP TABLE IF EXISTS results")
-                    db.execute(_TABLE)
-                    db.execute(f"PRAGMA user_version={SCHEMA}")
+                    if db.execute("PRAGMA user_version").fetchone()[0] != SCHEMA:
+                        db.execute("DROP TABLE IF EXISTS results")
+                        db.execute(_TABLE)
+                        db.execute(f"PRAGMA user_version={SCHEMA}")
                     db.execute("COMMIT")
                 db.execute("SELECT count(*) FROM results").fetchone()
             except BaseException:
