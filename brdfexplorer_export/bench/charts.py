@@ -232,10 +232,13 @@ def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()
         ok = ((x0 >= inside.x0) & (x1 <= inside.x1) & (y0 >= inside.y0) & (y1 <= inside.y1))
         for bx0, by0, bx1, by1 in placed:
             ok &= ~((x0 <= bx1) & (bx0 <= x1) & (y0 <= by1) & (by0 <= y1))   # Bbox.overlaps
-        if len(path):
-            for k in np.flatnonzero(ok):
-                ok[k] = not np.any((path[:, 0] > x0[k]) & (path[:, 0] < x1[k])
-                                   & (path[:, 1] > y0[k]) & (path[:, 1] < y1[k]))
+        if len(path):        # the line's points near the marker, against every box
+            near = path[(np.abs(path[:, 0] - px[0]) < 1.5 * w + 200 * scale)
+                        & (np.abs(path[:, 1] - px[1]) < 1.5 * h + 200 * scale)]
+            if len(near):
+                ok &= ~np.any((near[None, :, 0] > x0[:, None]) & (near[None, :, 0] < x1[:, None])
+                              & (near[None, :, 1] > y0[:, None])
+                              & (near[None, :, 1] < y1[:, None]), axis=1)
         # distance from each position's box to every marker: its own must be nearest
         gx = np.maximum(np.maximum(x0[:, None] - centers[None, :, 0], 0.0),
                         centers[None, :, 0] - x1[:, None])
