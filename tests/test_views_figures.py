@@ -29,3 +29,27 @@ def test_figures(tmp_path, capsys, backend):
     rc = main(["figures", "-o", str(out), "--backend", backend, "--brdfs", str(BRDFS)])
     assert rc == 2 and foreign.read_bytes() == b"user's"
     capsys.readouterr()
+
+
+def test_a_figure_is_drawn_once_for_the_same_files_and_code(tmp_path, monkeypatch):
+    """The second run writes the first's picture and caption from the result cache;
+    a changed .brdf file draws afresh."""
+    import shutil
+    from brdfexplorer_export import cache
+    from brdfexplorer_export.analysis import measure
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path / "cache")))
+    src_dir = tmp_path / "brdfs"
+    shutil.copytree(BRDFS, src_dir)
+    drawn = []
+    real = figures.FIGURES[0]
+    monkeypatch.setattr(figures, "FIGURES", (lambda *a: drawn.append(1) or real(*a),)
+                        + figures.FIGURES[1:])
+    first = figures.figures(measure.source(str(src_dir)), str(tmp_path / "a"))
+    picture = (tmp_path / "a" / f"{figures.NAMES[0]}.png").read_bytes()
+    again = figures.figures(measure.source(str(src_dir)), str(tmp_path / "b"))
+    assert len(drawn) == 1 and again[0].replace("/b/", "/a/") == first[0]
+    assert (tmp_path / "b" / f"{figures.NAMES[0]}.png").read_bytes() == picture
+    with open(src_dir / "paper_cubic.brdf", "a") as f:
+        f.write("# another comment\n")
+    figures.figures(measure.source(str(src_dir)), str(tmp_path / "c"))
+    assert len(drawn) == 2

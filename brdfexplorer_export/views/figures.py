@@ -7,6 +7,7 @@ and `figures()` returns those lines.
 """
 from __future__ import annotations
 
+import hashlib
 import os
 
 import numpy as np
@@ -17,7 +18,7 @@ from ..analysis import measure
 from . import plots
 from ..analysis import references
 from . import geometry
-from .. import outputs
+from .. import cache, outputs
 
 N_FIG = 25.0
 FIG2_TOP = 1.6            # Figure 2's y range ends here; the cubic's rise beyond is marked
@@ -342,4 +343,39 @@ def figures(src, folder, fmt="png", plan=None) -> list[str]:
     for p in paths:           # refuse before drawing anything
         plots.check_output(p, plan.force)
     plan.check(*paths)
-    return [fn(src, p, plan.force) + f" [{p}]" for fn, p in zip(FIGURES, paths)]
+    ident = _identity(src, fmt)
+    return [_drawn(fn, name, src, p, plan.force, ident) + f" [{p}]"
+            for fn, name, p in zip(FIGURES, NAMES, paths)]
+
+
+def _identity(src, fmt: str):
+    """What the figures depend on besides the code (the result cache's key holds its
+    digest): the exported files' text and the format; None (never cached) for the GL
+    backend, whose float32 belongs to a driver."""
+    if src.backend != "numpy":
+        return None
+    if not src.folder:
+        return ("rendered", fmt)
+    files = sorted(f for f in os.listdir(src.folder) if f.endswith(".brdf"))
+    h = hashlib.sha256()
+    for name in files:
+        with open(os.path.join(src.folder, name), "rb") as f:
+            h.update(name.encode() + b"\0" + f.read() + b"\0")
+    return (h.hexdigest(), fmt)
+
+
+def _drawn(fn, name, src, path, force, ident) -> str:
+    """fn's caption, its picture written to path: drawn, or as drawn before from the
+    same files by the same code (a figure is a pure function of them: result cache)."""
+    if ident is None:
+        return fn(src, path, force)
+    store = cache.store()
+    hit = store.get("figure", (name, ident))
+    if hit is not None:
+        caption, picture = hit
+        outputs.write(path, picture.tobytes(), force, suffix=os.path.splitext(path)[1])
+        return caption
+    caption = fn(src, path, force)
+    with open(path, "rb") as f:
+        store.put("figure", (name, ident), (caption, np.frombuffer(f.read(), np.uint8)))
+    return caption
