@@ -13,6 +13,7 @@ from brdfexplorer_export import outputs
 from brdfexplorer_export.cli import main
 from brdfexplorer_export.errors import BrdfxError
 from brdfexplorer_export.views import web
+from viewhelpers import BRDFS
 
 ROOT = os.path.dirname(os.path.dirname(__file__))
 BLINN = os.path.join(ROOT, "brdfs", "blinn_phong.brdf")
@@ -74,3 +75,21 @@ def test_output_is_dash_o_and_html_stays_an_alias(tmp_path, capsys):
         assert main(["view", BLINN, flag, str(out)]) == 0
         assert outputs.written_by_brdfx(out)
     capsys.readouterr()
+
+
+def test_a_file_is_translated_once_for_its_text(tmp_path, monkeypatch):
+    """The page's data of a file comes from the result cache for the same text (any
+    path, any name); another text translates afresh."""
+    from brdfexplorer_export import cache
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path / "cache")))
+    calls = []
+    real = web._translated
+    monkeypatch.setattr(web, "_translated", lambda p: calls.append(p) or real(p))
+    text = (BRDFS / "phong.brdf").read_text()
+    (tmp_path / "a.brdf").write_text(text)
+    (tmp_path / "b.brdf").write_text(text)
+    a, b = web.file_data(tmp_path / "a.brdf", "a"), web.file_data(tmp_path / "b.brdf", "b")
+    assert len(calls) == 1 and {**a, "name": "b"} == b
+    (tmp_path / "b.brdf").write_text(text + "# one more comment\n")
+    assert web.file_data(tmp_path / "b.brdf", "b")["comments"] != a["comments"]
+    assert len(calls) == 2

@@ -18,7 +18,7 @@ import os
 import re
 from importlib import resources
 
-from ... import outputs, parallel
+from ... import cache, outputs, parallel
 from ...version import __version__
 from ...errors import BrdfxError
 from ...glsl import program as glsl_program
@@ -59,8 +59,23 @@ def display_names(paths) -> list[str]:
 
 def file_data(path, name: str) -> dict:
     """What the page needs of one .brdf: parameters, comments, the shader (which
-    page_data has glslang check)."""
-    brdf = glsl_program.load(os.fspath(path))
+    page_data has glslang check); a pure function of the file's text, kept in the
+    result cache."""
+    path = os.fspath(path)
+    try:
+        with open(path, "rb") as f:
+            text = f.read()
+    except OSError:
+        text = None                   # the loader says what is wrong with the path
+    if text is None:
+        return {"name": name, **_translated(path)}
+    got = cache.get_or_compute("page-file", (hashlib.sha256(text).hexdigest(),),
+                               lambda: _translated(path))
+    return {"name": name, **got}
+
+
+def _translated(path: str) -> dict:
+    brdf = glsl_program.load(path)
     es = glsles.emit(brdf)
     params = []
     for p in brdf.parameters:
@@ -68,8 +83,8 @@ def file_data(path, name: str) -> dict:
                        "default": list(p.default) if p.kind == "color" else p.default,
                        "uniform": es.uniforms[p.name]})
     shader = fragment_shader(es)
-    return {"name": name, "params": params, "comments": list(brdf.file.comments),
-            "shader": shader, "loopCap": es.loop_cap}
+    return {"params": params, "comments": list(brdf.file.comments), "shader": shader,
+            "loopCap": es.loop_cap}
 
 
 def page_data(paths) -> dict:
