@@ -90,6 +90,6 @@ def test_a_file_is_translated_once_for_its_text(tmp_path, monkeypatch):
     (tmp_path / "b.brdf").write_text(text)
     a, b = web.file_data(tmp_path / "a.brdf", "a"), web.file_data(tmp_path / "b.brdf", "b")
     assert len(calls) == 1 and {**a, "name": "b"} == b
-    (tmp_path / "b.brdf").write_text(text + "# one more comment\n")
-    assert web.file_data(tmp_path / "b.brdf", "b")["comments"] != a["comments"]
+    (tmp_path / "b.brdf").write_text(text.replace("float n 1 256 100", "float n 1 256 50"))
+    assert web.file_data(tmp_path / "b.brdf", "b")["params"] != a["params"]
     assert len(calls) == 2
