@@ -236,7 +236,8 @@ def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()
             near = path[(np.abs(path[:, 0] - px[0]) < 1.5 * w + 200 * scale)
                         & (np.abs(path[:, 1] - px[1]) < 1.5 * h + 200 * scale)]
             if len(near):
-                ok &= ~np.any((near[None, :, 0] > x0[:, None]) & (near[None, :, 0] < x1[:, None])
+                ok &= ~np.any((near[None, :, 0] > x0[:, None])
+                              & (near[None, :, 0] < x1[:, None])
                               & (near[None, :, 1] > y0[:, None])
                               & (near[None, :, 1] < y1[:, None]), axis=1)
         # distance from each position's box to every marker: its own must be nearest

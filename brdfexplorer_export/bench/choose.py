@@ -18,9 +18,9 @@ Pruned before paying: cost is measured only for candidates whose error is within
 tolerance (only they can win). One cost for one code: on a timed target, candidates
 whose float32 outputs on Mesa are bit-identical over the whole error grid (the same
 code after Mesa's lowering, e.g. exp2_log2 and blinn_phong on llvmpipe) are timed once,
-as the first of them in ORDER. Ties (within one modelled cycle of the cheapest; timed:
-where the two timings' resolutions overlap) go to the smaller error, then to the simpler method:
-the registry's order (`lobes.METHODS`, blinn_phong first among pow's spellings, fitted
+as the first of them in ORDER. Ties (within one modelled cycle of the cheapest; timed,
+where the two timings' resolutions overlap) go to the smaller error, then to the
+simpler method: the registry's order (`lobes.METHODS`, blinn_phong first among pow's spellings, fitted
 members after), then the order of the deliveries (literal, table, closed form).
 """
 from __future__ import annotations
@@ -171,9 +171,9 @@ def choose(candidates: list[Candidate], tolerance: float) -> Candidate | None:
     A candidate is kept when its measured error is within the tolerance and its cost
     was measured; the winner is the kept one whose cost on its worst target is least,
     where candidates within the resolution of the cheapest (per target: one modelled
-    cycle, or the timing resolution, bench/timing.py, plus the candidate's own) tie: the smaller error wins, then the earlier in
-    the list (candidate_variants lists the registry's order, the simpler first). None
-    when no candidate meets the tolerance."""
+    cycle, or the timing resolution, bench/timing.py, plus the candidate's own) tie:
+    the smaller error wins, then the earlier in the list (candidate_variants lists the
+    registry's order, the simpler first). None when no candidate meets the tolerance."""
     check_tolerance(tolerance)
     kept = []
     order = {id(c): i for i, c in enumerate(candidates)}
