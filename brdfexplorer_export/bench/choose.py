@@ -20,8 +20,9 @@ whose float32 outputs on Mesa are bit-identical over the whole error grid (the s
 code after Mesa's lowering, e.g. exp2_log2 and blinn_phong on llvmpipe) are timed once,
 as the first of them in ORDER. Ties (within one modelled cycle of the cheapest; timed,
 where the two timings' resolutions overlap) go to the smaller error, then to the
-simpler method: the registry's order (`lobes.METHODS`, blinn_phong first among pow's spellings, fitted
-members after), then the order of the deliveries (literal, table, closed form).
+simpler method: the registry's order (`lobes.METHODS`, blinn_phong first among pow's
+spellings, fitted members after), then the order of the deliveries (literal, table,
+closed form).
 """
 from __future__ import annotations
 
