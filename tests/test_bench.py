@@ -264,7 +264,9 @@ def test_candidates_cover_registry_and_respect_domains():
     assert live == plain - same and "phong" in same     # Phong's pow is Blinn's
     one = sel.candidate_variants(100.0, 100.0)
     assert any(c.variant and c.variant.mode == "literal" for c in one)
-    tab = [c.variant.delivery for c in sel.candidate_variants(3.5, 40.2)
+    # the deliveries alone (unique=False prints no GLSL: the fitted members' 39-entry
+    # tables would be 39 minimax fits each, a minute of CPU, for a range check)
+    tab = [c.variant.delivery for c in sel.candidate_variants(3.5, 40.2, unique=False)
            if c.variant and c.variant.mode == "table"]
     assert tab and all(d.n_range == (3, 41) for d in tab)   # the smallest covering table
 
@@ -338,8 +340,11 @@ def test_bench_gpu_backend_refused_cleanly_without_gpu(ctx, tmp_path, capsys):
 
 def test_export_auto_writes_only_the_winner(ctx, small_registry, tmp_path, capsys):
     out = tmp_path / "auto"
+    # costs counted by opcount: the choice of what to write is the same code on every
+    # target, and README's `brdfx export --auto` runs the default (every GPU target)
     rc = cli.main(["export", "--auto", "--n-range", "100", "100", "--tolerance", "0.01",
-                   "--zone", "epicenter", "--relative", "--quick", "-o", str(out)])
+                   "--zone", "epicenter", "--relative", "--quick", "--target", "opcount",
+                   "-o", str(out)])
     assert rc == 0
     files = sorted(p.name for p in out.iterdir())
     assert len(files) == 1

@@ -116,11 +116,18 @@ def test_readme_shows_commands():
 
 
 @pytest.mark.parametrize("command", sorted(RUNS))
-def test_every_readme_command_runs(command, tmp_path, capsys):
+def test_every_readme_command_runs(command, tmp_path, capsys, monkeypatch):
     if command in SLOW and not os.environ.get("BRDFX_README_SLOW"):
         pytest.skip(f"slow; BRDFX_README_SLOW=1 runs it ({SLOW[command]})")
     expected = RUNS[command]
     parts = [shlex.split(p) for p in command.split("&&")]
+    if parts[0][:2] == ["brdfx", "cache"]:
+        # a cache of its own (one entry in it): `cache clear` must not empty the test
+        # run's cache, which the other commands share (conftest.result_cache)
+        from brdfexplorer_export import cache
+        monkeypatch.setenv("BRDFX_CACHE_DIR", str(tmp_path / "cache"))
+        monkeypatch.setattr(cache, "_STORE", None)
+        cache.store().put("fit", ("readme",), 1.0)
     with _in_copy(tmp_path):
         for i, words in enumerate(parts):
             words = [w for x in words for w in (sorted(glob.glob(x)) or [x])]
