@@ -33,9 +33,14 @@ def backend(request):
 @pytest.fixture(scope="session", autouse=True)
 def result_cache(tmp_path_factory):
     """Every test run has its own result cache (the commands' subprocesses too), so no
-    test reads or fills the user's."""
+    test reads or fills the user's; pytest-xdist's workers share it (SQLite, WAL), so
+    what one compiled or fitted the other reads back."""
     from brdfexplorer_export import cache
-    folder = str(tmp_path_factory.mktemp("brdfx-cache"))
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):     # each worker's folder is popen-gwN
+        root = root.parent
+    folder = str(root / "brdfx-cache")
+    os.makedirs(folder, exist_ok=True)
     old = os.environ.get("BRDFX_CACHE_DIR")
     os.environ["BRDFX_CACHE_DIR"] = folder
     cache.configure()
@@ -45,3 +50,16 @@ def result_cache(tmp_path_factory):
     else:
         os.environ["BRDFX_CACHE_DIR"] = old
     cache.configure()
+
+
+# The files with the longest tests (the demo; every brdfs/ file through RADV; the
+# browser page) start first: pytest-xdist hands whole files to its workers in this
+# order (--dist loadfile), so the workers end together.
+SLOW_FILES = ("test_export.py", "test_isa.py", "test_view_browser.py")
+
+
+def pytest_collection_modifyitems(items):
+    def rank(item):
+        name = item.path.name
+        return SLOW_FILES.index(name) if name in SLOW_FILES else len(SLOW_FILES)
+    items.sort(key=rank)     # stable: the order within a file is kept
