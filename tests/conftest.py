@@ -52,14 +52,17 @@ def result_cache(tmp_path_factory):
     cache.configure()
 
 
-# The files with the longest tests (the demo; every brdfs/ file through RADV; the
-# browser page) start first: pytest-xdist hands whole files to its workers in this
-# order (--dist loadfile), so the workers end together.
+# The longest tests start first (the demo, then every brdfs/ file through RADV, the
+# browser page): pytest-xdist hands whole files to its workers in this order (--dist
+# loadfile), so the workers end together. A file's tests stay together, in order,
+# with the demo moved to the front of its file.
 SLOW_FILES = ("test_export.py", "test_isa.py", "test_view_browser.py")
+SLOW_FIRST = "test_demo_writes_what_it_promises_and_its_summary_is_the_json"
 
 
 def pytest_collection_modifyitems(items):
     def rank(item):
         name = item.path.name
-        return SLOW_FILES.index(name) if name in SLOW_FILES else len(SLOW_FILES)
-    items.sort(key=rank)     # stable: the order within a file is kept
+        return (SLOW_FILES.index(name) if name in SLOW_FILES else len(SLOW_FILES),
+                item.name != SLOW_FIRST)
+    items.sort(key=rank)     # stable: otherwise the order within a file is kept

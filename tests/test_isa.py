@@ -7,6 +7,7 @@ is set (CI), which turns the skip into a failure. Compiles are cached per sessio
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -156,9 +157,27 @@ def test_gfx1100_counts_match_an_independent_wrapper():
         assert 30 <= vector <= 90, (p, r.counts)   # a BRDF, not an empty program
 
 
+# ACO takes about 15 s of CPU per file with four 1000-entry tables; these four repeat
+# tables compiled here in another file: paper_combined_wide has paper_cubic_wide's
+# and paper_rational_wide's four (and runs both lobes), paper_cubic_monomial has
+# paper_combined_monomial's, and compare_wide is those of paper_combined_wide and
+# beaudoin_guardado_wide together, with the lobes of compare.brdf (the largest
+# program, its tables at 256 entries). All four still go through NVRTC and ptxas
+# (test_every_file_translates_and_compiles_for_sm_90) and, as GLSL ES, through
+# glslang (test_glsles.py).
+GFX1100_SAME_TABLES = {"paper_cubic_wide.brdf", "paper_rational_wide.brdf",
+                       "paper_combined_monomial.brdf", "compare_wide.brdf"}
+
+
 def test_gfx1100_every_brdfs_file():
     need("gfx1100")
-    reports = isa.isa_costs([isa.Job(p) for p in BRDFS], "gfx1100")
+    files = [p for p in BRDFS if os.path.basename(p) not in GFX1100_SAME_TABLES]
+    assert len(files) == len(BRDFS) - len(GFX1100_SAME_TABLES)
+    tables = lambda p: set(re.findall(r"const float \w+\[\d+\] = [^;]*;", open(p).read()))
+    kept = set().union(*map(tables, files))
+    for p in set(BRDFS) - set(files):          # every table they hold is compiled here
+        assert tables(p) and tables(p) <= kept, p
+    reports = isa.isa_costs([isa.Job(p) for p in files], "gfx1100")
     by = {os.path.basename(r.job.source): r for r in reports}
     for r in reports:
         assert r.counts["total"] == r.stats["Instructions"]
