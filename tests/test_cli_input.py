@@ -65,3 +65,23 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path, delay):
     assert "Traceback" not in err, err
     leftovers = [f for _, _, fs in os.walk(tmp_path) for f in fs if f.startswith(".brdfx-")]
     assert not leftovers, leftovers
+
+
+def test_an_interrupt_during_the_imports_waits_for_them():
+    """Ctrl-C while the command's modules load is raised when they have loaded, as the
+    KeyboardInterrupt it is (inside an extension's import it became an ImportError)."""
+    from brdfexplorer_export.cli import process
+    saved = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    reached = []
+    try:
+        with process.guarded():
+            with pytest.raises(KeyboardInterrupt):
+                with process.deferred():
+                    os.kill(os.getpid(), signal.SIGINT)
+                    reached.append(sum(range(1000)))   # the handler has run by now
+            # one interrupt per run: a second is ignored
+            assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN
+    finally:
+        for s, h in saved.items():
+            signal.signal(s, h)
+    assert reached == [499500]

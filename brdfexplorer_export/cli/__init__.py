@@ -145,7 +145,7 @@ def main(argv=None) -> int:
 
 
 def _main(argv) -> int:
-    from .process import Terminated
+    from .process import Terminated, deferred
     try:
         # NumPy's floating-point warnings never reach the terminal: non-finite values
         # are results here (reported as such in tables and checks), not accidents.
@@ -153,7 +153,8 @@ def _main(argv) -> int:
         # the library's warnings (a slider value out of range, a default outside its
         # range) are said once each, on one line, like errors
         warnings.showwarning = _say_warning
-        parser = build_parser(argv, full=False)
+        with deferred():                # the command's modules, NumPy's and others
+            parser = build_parser(argv, full=False)
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)

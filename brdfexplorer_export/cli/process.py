@@ -4,7 +4,8 @@
   main thread, so that every clean-up runs (a write removes its temporary file). The
   first of them makes both ignored for the rest of the run: a second Ctrl-C a few
   milliseconds later cannot interrupt that clean-up or the one line main() prints
-  (exit 130 for Ctrl-C, 143 = 128 + SIGTERM).
+  (exit 130 for Ctrl-C, 143 = 128 + SIGTERM). While the command's modules are
+  imported, the interrupt waits for the imports to end (deferred()).
 - matplotlib keeps its config and font cache under HOME and, where it cannot write
   there, warns (six lines) on every import. Then MPLCONFIGDIR is pointed at a
   temporary folder for the run, so every command keeps its one-line promise.
@@ -23,10 +24,38 @@ class Terminated(BaseException):
     """SIGTERM, unwinding like KeyboardInterrupt (not an Exception: nothing swallows it)."""
 
 
+class _Held:
+    """While imports run (deferred()), a signal is noted, not raised."""
+    on = False
+    signum: int | None = None
+
+
 def _raise_signal(signum, frame):
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, signal.SIG_IGN)     # one interrupt per run: clean-up is not cut
-    raise KeyboardInterrupt if signum == signal.SIGINT else Terminated
+    if _Held.on:
+        _Held.signum = signum
+        return
+    raise _exception(signum)
+
+
+def _exception(signum) -> BaseException:
+    return KeyboardInterrupt() if signum == signal.SIGINT else Terminated()
+
+
+@contextlib.contextmanager
+def deferred():
+    """The command's imports with an interrupt held back until they end: raised inside
+    an extension module's import it comes out as another error (NumPy's ImportError,
+    seen under load), not as the interrupt it was."""
+    _Held.on, _Held.signum = True, None
+    try:
+        yield
+    finally:
+        _Held.on = False
+    if _Held.signum is not None:
+        signum, _Held.signum = _Held.signum, None
+        raise _exception(signum)
 
 
 @contextlib.contextmanager
