@@ -165,6 +165,9 @@ def test_a_page_whose_shader_fails_is_an_error(tmp_path, monkeypatch):
     path = os.path.join(ROOT, "brdfs", "blinn_phong.brdf")
     with pytest.raises(BrdfxError, match="blinn_phong.brdf.*does not compile"):
         glsles.check_compiles("#version 300 es\nvoid main() { x; }\n", path)
+    from brdfexplorer_export import cache
+    # a cache of its own: the run's may hold this file's real translation
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path / "cache")))
     monkeypatch.setattr(web, "fragment_shader", lambda es: "#version 300 es\nbroken\n")
     out = tmp_path / "view.html"
     with pytest.raises(BrdfxError, match="does not compile"):
