@@ -164,3 +164,23 @@ def test_heatmap_says_its_scale_is_clipped_and_names_rows_honestly():
     boxes = dict(text_boxes(fig, [fig._suptitle, axes[0].title]))
     assert boxes[fig._suptitle.get_text()].y0 - boxes[axes[0].title.get_text()].y1 > 8
     charts._plt().close(fig)
+
+
+def test_charts_of_errors_alone_are_drawn_once_per_data(tmp_path, monkeypatch):
+    """The heat map shows errors only (no timing): the same cells draw once, the kept
+    picture is written again byte for byte, other cells draw afresh."""
+    from brdfexplorer_export import cache
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path / "cache")))
+    cells = [{"variant": "a/literal:n=100", "n": n, "precision": p, "status": "ok",
+              "lobe_max_abs": 1e-3 * n} for p in ("float32", "float64")
+             for n in (1.0, 10.0, 256.0)]
+    drawn = []
+    real = charts.stability_figure
+    monkeypatch.setattr(charts, "stability_figure", lambda c, **k: drawn.append(1) or
+                        real(c, **k))
+    a, b = str(tmp_path / "a.png"), str(tmp_path / "b.png")
+    assert charts.stability_heatmap(cells, a) == a and charts.stability_heatmap(cells, b) == b
+    assert len(drawn) == 1 and open(a, "rb").read() == open(b, "rb").read()
+    cells[0]["lobe_max_abs"] = 0.5
+    charts.stability_heatmap(cells, str(tmp_path / "c.png"))
+    assert len(drawn) == 2

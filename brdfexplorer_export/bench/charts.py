@@ -345,13 +345,26 @@ def stability_figure(cells: list[dict], *, metric: str = "lobe_max_abs"):
 
 
 def stability_heatmap(cells: list[dict], path: str, *, metric: str = "lobe_max_abs") -> str:
-    fig, _ = stability_figure(cells, metric=metric)
-    return _save(fig, path)
+    """The heat map of the cells (errors only, no timing: drawn once per data)."""
+    from ..views import plots
+
+    def draw():
+        _save(stability_figure(cells, metric=metric)[0], path)
+    plots.drawn_once(("stability", metric, plots.digest(cells)), path, False, draw)
+    return path
 
 
 def monomial_figure(curves: list[dict], sweep: list[dict], path: str) -> str:
     """curves: {n, t, exact, stable, monomial_literal, monomial_closed}; sweep: rows of
-    {form, n, epicenter_max_rel} (closed form, float32) over n."""
+    {form, n, epicenter_max_rel} (closed form, float32) over n (errors only: drawn
+    once per data)."""
+    from ..views import plots
+    plots.drawn_once(("monomial", plots.digest([curves, sweep])), path, False,
+                     lambda: _monomial_figure(curves, sweep, path))
+    return path
+
+
+def _monomial_figure(curves, sweep, path) -> None:
     plt = _plt()
     fig, axes = plt.subplots(1, len(curves) + 1, figsize=(5 * (len(curves) + 1), 4.4))
     for ax, cv in zip(axes, curves):
@@ -380,4 +393,4 @@ def monomial_figure(curves: list[dict], sweep: list[dict], path: str) -> str:
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.25)
     fig.tight_layout()
-    return _save(fig, path)
+    _save(fig, path)

@@ -18,7 +18,7 @@ from ..analysis import measure
 from . import plots
 from ..analysis import references
 from . import geometry
-from .. import cache, outputs
+from .. import outputs
 
 N_FIG = 25.0
 FIG2_TOP = 1.6            # Figure 2's y range ends here; the cubic's rise beyond is marked
@@ -366,16 +366,8 @@ def _identity(src, fmt: str):
 
 def _drawn(fn, name, src, path, force, ident) -> str:
     """fn's caption, its picture written to path: drawn, or as drawn before from the
-    same files by the same code (a figure is a pure function of them: result cache)."""
+    same files by the same code."""
     if ident is None:
         return fn(src, path, force)
-    store = cache.store()
-    hit = store.get("figure", (name, ident))
-    if hit is not None:
-        caption, picture = hit
-        outputs.write(path, picture.tobytes(), force, suffix=os.path.splitext(path)[1])
-        return caption
-    caption = fn(src, path, force)
-    with open(path, "rb") as f:
-        store.put("figure", (name, ident), (caption, np.frombuffer(f.read(), np.uint8)))
-    return caption
+    return plots.drawn_once(("figure", name, ident), path, force,
+                            lambda: fn(src, path, force))

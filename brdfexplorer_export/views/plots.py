@@ -86,6 +86,32 @@ def save(fig, path, force: bool = False, dpi: int = 110) -> str:
     return path
 
 
+def drawn_once(key, path, force: bool, draw):
+    """draw() writes path and returns a value (a caption, the path): done once per key,
+    a picture being a pure function of what it shows and of the code (which the result
+    cache's keys hold). A later call with the same key writes the kept picture and
+    returns the kept value."""
+    from .. import cache
+    ext = os.path.splitext(os.fspath(path))[1]
+    hit = cache.store().get("picture", (key, ext))
+    if hit is not None:
+        value, picture = hit
+        outputs.write(path, picture.tobytes(), force, suffix=ext)
+        return value
+    value = draw()
+    with open(path, "rb") as f:
+        cache.store().put("picture", (key, ext), (value, np.frombuffer(f.read(), np.uint8)))
+    return value
+
+
+def digest(data) -> str:
+    """A SHA-256 of JSON-like data (what a chart draws), as drawn_once's key."""
+    import hashlib
+    import json
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=float)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 # ---------------------------------------------------------------- polar plot
 
 def _polar_theta_v(n: int) -> np.ndarray:
