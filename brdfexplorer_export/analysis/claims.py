@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import cache
 from . import measure
 
 PAPER_CUBIC_BOUND = 0.67       # percent, for all n in [1, 256] (Figure 3)
@@ -26,7 +27,15 @@ def _claim(**kw) -> dict:
 
 
 def compute(src: measure.Source) -> list[dict]:
-    """The claims as a list of dicts (the JSON schema of `brdfx paper --json`)."""
+    """The claims as a list of dicts (the JSON schema of `brdfx paper --json`); a pure
+    function of the files and the code, kept in the result cache."""
+    ident = src.identity()
+    if ident is None:
+        return _compute(src)
+    return cache.get_or_compute("claims", (ident,), lambda: _compute(src))
+
+
+def _compute(src: measure.Source) -> list[dict]:
     cubic = measure.epicenter_sweep(src, "paper_cubic")
     schlick = measure.epicenter_sweep(src, "schlick")
     bands = measure.band_sweep(src, "paper_rational")

@@ -18,6 +18,7 @@ Grids (stated in every claim's definition):
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
 from dataclasses import dataclass, field
 
@@ -48,6 +49,20 @@ class Source:
     folder: str | None
     backend: str
     _cache: dict = field(default_factory=dict)
+
+    def identity(self):
+        """What results drawn from these files depend on besides the code (which the
+        result cache's keys hold): the files' text; None (never cached) for the GL
+        backend, whose float32 belongs to a driver."""
+        if self.backend != "numpy":
+            return None
+        if not self.folder:
+            return "rendered by the exporter"
+        h = hashlib.sha256()
+        for name in sorted(f for f in os.listdir(self.folder) if f.endswith(".brdf")):
+            with open(os.path.join(self.folder, name), "rb") as f:
+                h.update(name.encode() + b"\0" + f.read() + b"\0")
+        return h.hexdigest()
 
     def describe(self) -> str:
         if self.folder:

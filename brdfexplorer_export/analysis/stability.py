@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 
+from .. import cache
 from . import accuracy
 from ..brdf import export
 from .. import lobes
@@ -138,7 +139,19 @@ def slider_cell(evaluate, v: Variant, precision: str, *, quick: bool = False) ->
 
 def matrix(gl_eval, f64_eval, variants=None, *, quick: bool = False,
            progress=None) -> list[dict]:
+    """Every cell of variants x STABILITY_N (and the slider) x both precisions; with
+    evaluators that have an identity, kept in the result cache under it and the
+    variants' GLSL (the cells are errors alone)."""
     variants = variants or stability_variants()
+    idents = [getattr(e, "identity", None) for e in (gl_eval, f64_eval)]
+    if None in idents:
+        return _matrix(gl_eval, f64_eval, variants, quick, progress)
+    parts = (idents, [(v.id, v.glsl()) for v in variants], bool(quick))
+    return cache.get_or_compute("stability", parts, lambda: _matrix(
+        gl_eval, f64_eval, variants, quick, progress))
+
+
+def _matrix(gl_eval, f64_eval, variants, quick, progress) -> list[dict]:
     cells = []
     for i, v in enumerate(variants):
         for precision, ev in (("float32", gl_eval), ("float64", f64_eval)):

@@ -7,7 +7,6 @@ and `figures()` returns those lines.
 """
 from __future__ import annotations
 
-import hashlib
 import os
 
 import numpy as np
@@ -343,25 +342,9 @@ def figures(src, folder, fmt="png", plan=None) -> list[str]:
     for p in paths:           # refuse before drawing anything
         plots.check_output(p, plan.force)
     plan.check(*paths)
-    ident = _identity(src, fmt)
+    ident = src.identity()
     return [_drawn(fn, name, src, p, plan.force, ident) + f" [{p}]"
             for fn, name, p in zip(FIGURES, NAMES, paths)]
-
-
-def _identity(src, fmt: str):
-    """What the figures depend on besides the code (the result cache's key holds its
-    digest): the exported files' text and the format; None (never cached) for the GL
-    backend, whose float32 belongs to a driver."""
-    if src.backend != "numpy":
-        return None
-    if not src.folder:
-        return ("rendered", fmt)
-    files = sorted(f for f in os.listdir(src.folder) if f.endswith(".brdf"))
-    h = hashlib.sha256()
-    for name in files:
-        with open(os.path.join(src.folder, name), "rb") as f:
-            h.update(name.encode() + b"\0" + f.read() + b"\0")
-    return (h.hexdigest(), fmt)
 
 
 def _drawn(fn, name, src, path, force, ident) -> str:
