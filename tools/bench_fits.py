@@ -30,7 +30,7 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, ROOT)
 
 from brdfexplorer_export import lobes  # noqa: E402
-from brdfexplorer_export.lobes import engines, fitted  # noqa: E402
+from brdfexplorer_export.lobes import fitted  # noqa: E402
 
 PKG = "brdfexplorer_export.lobes"
 RANGES = ((1.0, 256.0), (1.0, 1000.0), (1.0, 10000.0))
