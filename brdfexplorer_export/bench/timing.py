@@ -312,9 +312,8 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
                         statistics.median(raw[k]) * 1e3, float(q[1] - q[0]), rounds,
                         checks[k])
     ratios = [out.pop(t.key).cost_vs_pow for t in twins]
-    far = max((math.inf if r is None else abs(r - 1.0) for r in ratios),
-              default=0.0) if twins else 0.0
-    far = max(far, TIE_FLOOR[clock]) if twins else far
+    far = max([TIE_FLOOR[clock]] + [math.inf if r is None else abs(r - 1.0)
+                                    for r in ratios]) if twins else 0.0
     for t in out.values():
         t.resolution = far
     out["_iters"] = iters

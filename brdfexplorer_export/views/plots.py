@@ -7,6 +7,8 @@ own image is not overwritten without --force.
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 
 import matplotlib
@@ -106,8 +108,6 @@ def drawn_once(key, path, force: bool, draw):
 
 def digest(data) -> str:
     """A SHA-256 of JSON-like data (what a chart draws), as drawn_once's key."""
-    import hashlib
-    import json
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=float)
     return hashlib.sha256(text.encode()).hexdigest()
 

@@ -147,9 +147,10 @@ def disassemble(cubins: list[bytes], sm: str) -> list[dict]:
     ELF mode; branch and call targets print as addresses instead of labels."""
     blob, ranges = bytearray(), []
     for data in cubins:
+        code, functions = _code(data)
         ranges.append((len(blob), {name: (len(blob) + lo, len(blob) + hi)
-                                   for name, lo, hi in _functions(data)}))
-        blob += b"".join(_code_sections(data))
+                                   for name, lo, hi in functions}))
+        blob += code
     with tempfile.TemporaryDirectory(prefix="brdfx-sass-") as d:
         path = os.path.join(d, "code.bin")
         with open(path, "wb") as f:
@@ -197,17 +198,14 @@ def _elf_sections(data: bytes) -> list[tuple[str, int, bytes, tuple]]:
     return [(name(h[0]), h[1], data[h[4]:h[4] + h[5]], h) for h in heads]
 
 
-def _code_sections(data: bytes) -> list[bytes]:
-    return [body for name, _, body, _ in _elf_sections(data) if name.startswith(".text.")]
-
-
-def _functions(data: bytes):
-    """(function, start, end) byte offsets in the code sections laid end to end."""
+def _code(data: bytes) -> tuple[bytes, list[tuple[str, int, int]]]:
+    """(the code sections laid end to end, [(function, start, end)] byte offsets in it)."""
     sections = _elf_sections(data)
-    base, offset = {}, 0
+    base, code = {}, bytearray()
     for i, (name, _, body, _) in enumerate(sections):
         if name.startswith(".text."):
-            base[i], offset = offset, offset + len(body)
+            base[i] = len(code)
+            code += body
     starts = {}                                        # section -> [(value, name)]
     for name, kind, body, head in sections:
         if kind != 2:                                  # SHT_SYMTAB
@@ -218,11 +216,13 @@ def _functions(data: bytes):
             if info & 0xF == 2 and shndx in base:      # STT_FUNC in a code section
                 sym = data[strtab + off:data.index(b"\0", strtab + off)].decode()
                 starts.setdefault(shndx, []).append((value, sym.split("$")[-1]))
+    functions = []
     for shndx, found in starts.items():
         found.sort()
         ends = [v for v, _ in found[1:]] + [len(sections[shndx][2])]
-        for (value, name), end in zip(found, ends):
-            yield name, base[shndx] + value, base[shndx] + end
+        functions += [(name, base[shndx] + value, base[shndx] + end)
+                      for (value, name), end in zip(found, ends)]
+    return bytes(code), functions
 
 
 def _registers(log: str) -> dict:

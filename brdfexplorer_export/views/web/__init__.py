@@ -65,9 +65,7 @@ def file_data(path, name: str) -> dict:
     try:
         with open(path, "rb") as f:
             text = f.read()
-    except OSError:
-        text = None                   # the loader says what is wrong with the path
-    if text is None:
+    except OSError:                   # the loader says what is wrong with the path
         return {"name": name, **_translated(path)}
     got = cache.get_or_compute("page-file", (hashlib.sha256(text).hexdigest(),),
                                lambda: _translated(path))
