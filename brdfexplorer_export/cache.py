@@ -264,6 +264,23 @@ def store() -> Store:
     return _STORE
 
 
+_INHERITED: list = []
+
+
+def _in_child() -> None:
+    """After a fork: the parent's SQLite connection is not the child's to use (SQLite
+    forbids it) nor to close (so it is held, never freed); the child opens its own
+    when it needs one."""
+    if _STORE is not None:
+        _INHERITED.append(_STORE._db)
+        _STORE._db = None
+        _STORE._lock = threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_in_child)
+
+
 def configure(*, enabled: bool = True, reuse_timings: bool = False) -> Store:
     """The process's store from the command's options (--no-cache, --reuse-timings).
     With $BRDFX_CACHE_STATS set, the hit counts are said on stderr at exit (for

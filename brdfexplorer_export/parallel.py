@@ -47,3 +47,105 @@ def chunks(items: list, n: int) -> list[list]:
         out.append(items[i:j])
         i = j
     return [c for c in out if c]
+
+
+def forked_map(fn, items) -> list:
+    """[fn(x) for x in items], each in a forked child process, up to jobs() at once, for
+    CPU-bound Python (matplotlib drawing) that threads cannot share out. Results come
+    back pickled, in input order; the first item's exception is raised after all end.
+
+    A child must not use what the parent holds open: no GL context, no SQLite
+    connection (the result cache is read and written by the parent only); it leaves by
+    os._exit, so no exit handler of the parent's (a GL context's teardown) runs twice."""
+    import pickle
+    import signal
+    import tempfile
+    import time
+    items = list(items)
+    n = min(jobs(), len(items))
+    if n <= 1 or not hasattr(os, "fork"):
+        return [fn(x) for x in items]
+    results, errors = [None] * len(items), {}
+    pending, running = list(enumerate(items)), {}     # pid: (index, result file)
+    try:
+        while pending or running:
+            while pending and len(running) < n:
+                i, x = pending.pop(0)
+                fd, path = tempfile.mkstemp(prefix="brdfx-job-")
+                pid = os.fork()
+                if pid == 0:                      # the child: one job, no more forks
+                    set_jobs(1)
+                    code = 0
+                    try:
+                        try:
+                            out = (True, fn(x))
+                        except KeyboardInterrupt:
+                            os._exit(130)
+                        except BaseException as exc:     # noqa: BLE001 - sent back
+                            out, code = (False, exc), 1
+                        try:
+                            data = pickle.dumps(out)
+                        except Exception as exc:          # an unpicklable error
+                            data, code = pickle.dumps((False, RuntimeError(repr(exc)))), 1
+                        with os.fdopen(fd, "wb") as fh:
+                            fh.write(data)
+                    finally:
+                        os._exit(code)
+                os.close(fd)
+                running[pid] = (i, path)
+            pid, status = _first_done(running)
+            i, path = running.pop(pid)
+            try:
+                with open(path, "rb") as fh:
+                    data = fh.read()
+            finally:
+                os.unlink(path)
+            if data:
+                ok, value = pickle.loads(data)
+                if ok:
+                    results[i] = value
+                else:
+                    errors[i] = value
+            else:
+                code = os.waitstatus_to_exitcode(status)
+                if code == 130 or code == -signal.SIGINT:
+                    raise KeyboardInterrupt
+                errors[i] = RuntimeError(f"a drawing process ended with status {code}")
+    finally:
+        # interrupted: stop them as Ctrl-C would (a child then removes its half-written
+        # output, outputs.write), then for good; reap them
+        for sig in (signal.SIGINT, signal.SIGKILL):
+            for pid in running:
+                try:
+                    os.kill(pid, sig)
+                except OSError:
+                    pass
+            deadline = time.monotonic() + 5.0
+            while running and time.monotonic() < deadline:
+                for pid in list(running):
+                    try:
+                        done = os.waitpid(pid, os.WNOHANG)[0] == pid
+                    except ChildProcessError:
+                        done = True
+                    if done:
+                        _, path = running.pop(pid)
+                        try:
+                            os.unlink(path)
+                        except OSError:
+                            pass
+                time.sleep(0.02)
+    if errors:
+        raise errors[min(errors)]
+    return results
+
+
+def _first_done(pids) -> tuple[int, int]:
+    """(pid, wait status) of the first of pids to end. Polled: waiting for any child
+    (os.wait) could reap a process of someone else's (a subprocess.Popen)."""
+    import time
+    while True:
+        for pid in pids:
+            got, status = os.waitpid(pid, os.WNOHANG)
+            if got == pid:
+                return pid, status
+        time.sleep(0.01)

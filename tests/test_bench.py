@@ -373,3 +373,23 @@ def test_bench_unwritable_output_is_one_line_exit_2(tmp_path, capsys):
     assert cli.main(["bench", "--quick", "-o", str(target / "sub")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("brdfx: error:") and err.count("\n") == 1
+
+
+def test_calibration_is_not_blown_up_by_one_noisy_probe():
+    """pow's time above the empty harness is the difference of two short times: a probe
+    that says 'free' must not make every dispatch many times longer than asked."""
+    per_iter = 0.5e-3 / 100                    # 5 ms of extra at 1000 iterations
+
+    def honest(k):
+        return k * per_iter
+    need = timing.calibrate(honest, 5.0)
+    assert 500 <= need <= 2000                 # half the target or more, not far over
+    for bad_call in range(4):                  # each probe in turn says ~free once
+        calls = []
+
+        def noisy(k):
+            calls.append(k)
+            return 1e-5 if len(calls) == bad_call + 1 else k * per_iter
+        got = timing.calibrate(noisy, 5.0)
+        assert got <= 4 * need, (bad_call, calls)
+        assert got * per_iter * 1e3 >= 2.5 or got == timing.MAX_ITERS

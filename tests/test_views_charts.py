@@ -3,6 +3,8 @@ labels that do not overlap, one panel row per target) and the stability heat map
 the demo's recommendation in words."""
 import math
 
+import numpy as np
+
 import matplotlib
 matplotlib.use("Agg")
 
@@ -127,7 +129,7 @@ def _box_distance(box, p) -> float:
 def test_labels_name_their_own_marker_and_stay_off_the_frontier():
     from viewhelpers import line_points, lines_through
     fig, panels = charts.pareto_figure(_spread(), [charts.Target(
-        "llvmpipe", "ns", lambda e: e["cost_ns"])])
+        "llvmpipe", "ns", lambda e: e["cost_ns"])], title="t")
     for p in panels:
         ax = p.labels[0].axes
         centers = [ax.transData.transform(q) for q in p.points]
@@ -184,3 +186,52 @@ def test_charts_of_errors_alone_are_drawn_once_per_data(tmp_path, monkeypatch):
     cells[0]["lobe_max_abs"] = 0.5
     charts.stability_heatmap(cells, str(tmp_path / "c.png"))
     assert len(drawn) == 2
+
+
+def test_pareto_rows_are_drawn_once_per_what_they_show(tmp_path, monkeypatch):
+    """The chart is the title's strip over one row per target: a second chart with the
+    same data draws nothing again and writes the same pixels; a new cost on one target
+    redraws that target's row only; the file is marked as brdfx's."""
+    from PIL import Image
+    from brdfexplorer_export import cache, outputs
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path / "cache")))
+    es = synthetic()
+    scale = {"a": 1.0}
+    targets = [charts.Target("a", "timed", lambda e: scale["a"] * e["cost_ns"]),
+               charts.Target("b", "counted", lambda e: 10 / e["cost_ns"])]
+    from viewhelpers import Calls
+    drawn = Calls(tmp_path / "drawn")         # rows are drawn in forked processes
+    real = charts.pareto_figure
+    monkeypatch.setattr(charts, "pareto_figure", lambda es, ts, **k: drawn.add(
+        " ".join(t.name for t in ts)) or real(es, ts, **k))
+    a, b, c = (str(tmp_path / f"{x}.png") for x in "abc")
+    charts.pareto_chart(es, a, targets=targets, title="t")
+    assert sorted(drawn.lines()) == ["a", "b"]
+    charts.pareto_chart(es, b, targets=targets, title="t")
+    assert len(drawn) == 2
+    pa, pb = (np.asarray(Image.open(p)) for p in (a, b))
+    assert (pa == pb).all()
+    scale["a"] = 1.5
+    charts.pareto_chart(es, c, targets=targets, title="t")
+    assert drawn.lines()[2:] == ["a"]
+    pc = np.asarray(Image.open(c))
+    dpi = 110
+    row_in = charts.ABOVE_IN + charts.AXES_IN + charts.BELOW_IN     # a one-line note
+    rows = [int(round(x * dpi)) for x in (charts.TITLE_IN, row_in, row_in)]
+    assert pa.shape[:2] == (sum(rows), int(round(charts.WIDTH_IN * dpi)))
+    top, row_b = rows[0] + rows[1], slice(rows[0] + rows[1], None)
+    assert (pc[row_b] == pa[row_b]).all() and not (pc[:top] == pa[:top]).all()
+    assert outputs.written_by_brdfx(a)
+
+
+def test_what_a_panel_leaves_out_is_said_inside_the_figure():
+    es = synthetic() + [entry(f"a_long_variant_name_{k}/table:1-256", 1.0, 1e-3,
+                              ns=[1.0]) for k in range(12)]
+    fig, panels = charts.pareto_figure(es, [charts.Target(
+        "llvmpipe", "ns", lambda e: e["cost_ns"])], title="t")
+    assert all(len(p.left_out) >= 12 for p in panels[1:])
+    fig_box = fig.bbox
+    for name, box in text_boxes(fig):
+        assert fig_box.x0 <= box.x0 and box.x1 <= fig_box.x1, name
+        assert fig_box.y0 <= box.y0 and box.y1 <= fig_box.y1, name
+    charts._plt().close(fig)

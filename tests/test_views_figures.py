@@ -40,9 +40,10 @@ def test_a_figure_is_drawn_once_for_the_same_files_and_code(tmp_path, monkeypatc
     monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path / "cache")))
     src_dir = tmp_path / "brdfs"
     shutil.copytree(BRDFS, src_dir)
-    drawn = []
+    from viewhelpers import Calls
+    drawn = Calls(tmp_path / "drawn")
     real = figures.FIGURES[0]
-    monkeypatch.setattr(figures, "FIGURES", (lambda *a: drawn.append(1) or real(*a),)
+    monkeypatch.setattr(figures, "FIGURES", (lambda *a: drawn.add() or real(*a),)
                         + figures.FIGURES[1:])
     first = figures.figures(measure.source(str(src_dir)), str(tmp_path / "a"))
     picture = (tmp_path / "a" / f"{figures.NAMES[0]}.png").read_bytes()

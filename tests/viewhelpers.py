@@ -99,3 +99,22 @@ def pixels(fig):
     import numpy as np
     fig.canvas.draw()
     return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+
+class Calls:
+    """Calls counted across processes (drawings run in forked children): one line each
+    in a file."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.path.write_text("")
+
+    def add(self, what="1"):
+        with open(self.path, "a") as f:
+            f.write(f"{what}\n")
+
+    def lines(self) -> list[str]:
+        return self.path.read_text().splitlines()
+
+    def __len__(self):
+        return len(self.lines())

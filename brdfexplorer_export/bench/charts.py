@@ -108,29 +108,55 @@ def usable_frontier(points, usable: float = USABLE) -> list[int]:
     return [ok[j] for j in pareto_frontier([points[i] for i in ok])]
 
 
+# inches: the chart's width, the room above a row's axes (panel titles), the axes'
+# height, the room below them (axis label; what was left out, which may add lines), and
+# the title's strip. Fixed in inches, so a row drawn alone is the same picture as that
+# row in a taller figure.
+WIDTH_IN, ABOVE_IN, AXES_IN, BELOW_IN, TITLE_IN = 19.0, 1.0, 5.05, 1.15, 0.8
+NOTE_AT, NOTE_PT, NOTE_CHARS = -0.09, 8.0, 92    # the left-out note: y (axes), size, width
+
+
+def _left_out_note(left_out) -> str:
+    return textwrap.fill("not in this panel (no cost, or not scored at every n of the "
+                         "class): " + ", ".join(left_out), NOTE_CHARS) if left_out else ""
+
+
+def _below_in(notes) -> float:
+    """The room below a row's axes for the longest of its left-out notes."""
+    lines = max((len(t.splitlines()) for t in notes), default=0)
+    return max(BELOW_IN, -NOTE_AT * AXES_IN + lines * NOTE_PT * 1.25 / 72 + 0.1)
+
+
 def pareto_figure(entries: list[dict], targets: list[Target], *,
                   metric: str = "lobe_max_abs", usable: float = USABLE, title: str = ""):
-    """(figure, [Panel]): one row of three n-class panels per target."""
+    """(figure, [Panel]): one row of three n-class panels per target, under the title's
+    strip when there is a title."""
     plt = _plt()
-    rows = len(targets)
-    fig, axes = plt.subplots(rows, 3, figsize=(19, 7.2 * rows), squeeze=False)
-    height = 7.2 * rows        # inches; margins below are in inches too, so the
-    fig.subplots_adjust(left=0.05, right=0.99, top=1 - 1.0 / height,   # title clears
-                        bottom=1.15 / height, wspace=0.14, hspace=0.45)  # every row
-
-    panels = []
-    for r, target in enumerate(targets):
+    rows = []                    # per target: its panels' points, before any drawing
+    for target in targets:
         costs = [c for c in map(target.cost, entries) if c is not None and c > 0]
         floor = (min(costs) if costs else 1e-3) * 0.5
-        for ax, (label, lo, hi) in zip(axes[r], N_CLASSES):
-            pts, names, left_out = panel_points(entries, target, lo, hi, metric, floor)
-            panels.append(_draw_panel(ax, target, label, lo, hi, pts, names, left_out,
-                                      usable, floor, metric))
-    fig.suptitle(title or "error against cost", fontsize=14, y=1 - 0.25 / height)
+        rows.append([(target, label, lo, hi, *panel_points(entries, target, lo, hi, metric,
+                                                          floor), floor)
+                     for label, lo, hi in N_CLASSES])
+    below = _below_in(_left_out_note(p[6]) for row in rows for p in row)
+    top = (TITLE_IN if title else 0.0) + ABOVE_IN
+    height = top + len(rows) * (AXES_IN + below) + (len(rows) - 1) * ABOVE_IN
+    fig, axes = plt.subplots(len(rows), 3, figsize=(WIDTH_IN, height), squeeze=False)
+    fig.subplots_adjust(left=0.05, right=0.99, top=1 - top / height, bottom=below / height,
+                        wspace=0.14, hspace=(ABOVE_IN + below) / AXES_IN)
+    panels = [_draw_panel(ax, *p, usable, metric)
+              for r, row in enumerate(rows) for ax, p in zip(axes[r], row)]
+    if title:
+        _title(fig, title)
     return fig, panels
 
 
-def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, metric):
+def _title(fig, title: str) -> None:
+    fig.suptitle(title, fontsize=14, y=1 - 0.15 / fig.get_figheight(), va="top")
+
+
+def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, floor, usable, metric):
     from matplotlib.ticker import NullFormatter
     ns = ", ".join(f"{n:g}" for n in SCORE_N if lo <= n <= hi)
     ax.set_title(f"{target.name}: {label}\nworst over n = {ns} (the same n for every "
@@ -145,17 +171,22 @@ def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, 
     ax.axhspan(usable, ERROR_CEIL * 10, color="0.94", zorder=0)
     ax.axhline(usable, color="0.5", ls="--", lw=0.8,
                label=f"usable: error <= {usable:.3g} (0.5/255)")
+    if left_out:
+        ax.text(0.0, NOTE_AT, _left_out_note(left_out), transform=ax.transAxes,
+                fontsize=NOTE_PT, color="0.4", va="top")
     if not pts:
         ax.text(0.5, 0.5, "no variant has every n of this class", transform=ax.transAxes,
                 ha="center")
         return Panel(target.name, label, [], [], [], left_out, [])
     front = usable_frontier(pts, usable)
     on = set(front)
+    styles = {}          # one scatter per look: a chart of 267 points is not 267 artists
     for i, (x, y) in enumerate(pts):
-        good = y <= usable
-        ax.scatter([x], [y], s=55 if i in on else 26, zorder=3,
-                   marker="<" if x <= floor else "o",
-                   color="C3" if i in on else ("C0" if good else "0.6"))
+        look = (55 if i in on else 26, "<" if x <= floor else "o",
+                "C3" if i in on else ("C0" if y <= usable else "0.6"))
+        styles.setdefault(look, []).append((x, y))
+    for (size, marker, color), xy in styles.items():
+        ax.scatter(*zip(*xy), s=size, zorder=3, marker=marker, color=color)
     fx, fy = [], []
     for x, y in sorted(pts[i] for i in front):
         if fx:
@@ -169,11 +200,6 @@ def _draw_panel(ax, target, label, lo, hi, pts, names, left_out, usable, floor, 
     ax.set_xlim(min(xs) / 1.6, max(xs) * 2.2)
     ax.set_ylim(ERROR_FLOOR / 3, ERROR_CEIL * 30)
     legend = ax.legend(loc="lower right", fontsize=9)
-    if left_out:
-        words = textwrap.fill("not in this panel (no cost, or not scored at every n of the "
-                              "class): " + ", ".join(left_out), 120)
-        ax.text(0.0, -0.09, words, transform=ax.transAxes, fontsize=8, color="0.4",
-                va="top")
     order = sorted(range(len(pts)), key=lambda i: (i not in on, pts[i][1] > usable))
     texts = place_labels(ax, pts, names, order, avoid=[legend], lines=[frontier_line],
                          colors=["C3" if i in on else ("0.15" if pts[i][1] <= usable
@@ -199,7 +225,7 @@ def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()
     Each text is measured once; its box at every position is that box moved (display
     pixels), all positions tested at once, so a chart of 30 labels is not 4,000 text
     layouts."""
-    from matplotlib.transforms import offset_copy
+    from matplotlib.transforms import Bbox, offset_copy
     fig = ax.figure
     renderer = fig.canvas.get_renderer()
     centers = np.array([ax.transData.transform(p) for p in pts]).reshape(-1, 2)
@@ -259,7 +285,8 @@ def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()
             text.set_ha({0.0: "left", 1.0: "right", 0.5: "center"}[ha[k]])
             text.set_va({0.0: "bottom", 1.0: "top", 0.5: "center"}[va[k]])
             radius = r[k]
-        box = text.get_window_extent(renderer)
+        box = text.get_window_extent(renderer) if k is None else \
+            Bbox.from_extents(x0[k], y0[k], x1[k], y1[k])     # box0 moved: no new layout
         placed.append(tuple(box.extents))
         texts[i] = text
         if radius > 11:
@@ -270,13 +297,35 @@ def place_labels(ax, pts, names, order, colors, fontsize=8.0, avoid=(), lines=()
 
 
 def pareto_chart(entries: list[dict], path: str, *, targets: list[Target] | None = None,
-                 metric: str = "lobe_max_abs", title: str = "") -> str:
+                 metric: str = "lobe_max_abs", title: str = "", drawings=None):
     """entries: bench JSON method entries (id, errors, costs); targets: the devices
-    the cost axis is about (default: the measured cost_ns)."""
+    the cost axis is about (default: the measured cost_ns). Written as the title's
+    strip and one picture per target stacked: each row is drawn once per what it
+    shows, so a run redraws only the rows of its new timings, not the rows counted
+    from the compilers (two thirds of the demo's chart, some 5 s).
+
+    With drawings (plots.Drawings), the rows join that batch and what is returned is
+    the function that writes the chart once drawings.run()'s values are known."""
+    from ..views import plots
     targets = targets or measured_targets({"backend": entries[0].get("backend",
                                                                       "llvmpipe")})
-    fig, _ = pareto_figure(entries, targets, metric=metric, title=title)
-    return _save(fig, path)
+    title = title or "error against cost"
+
+    def title_strip():
+        fig = _plt().figure(figsize=(WIDTH_IN, TITLE_IN))
+        _title(fig, title)
+        return fig
+    d = drawings or plots.Drawings()
+    rows = [d.pixels(("pareto-title", title), title_strip)]
+    for t in targets:
+        shown = [(e["id"], t.cost(e), [class_error(e["errors"], lo, hi, metric)
+                                       for _, lo, hi in N_CLASSES]) for e in entries]
+        rows.append(d.pixels(("pareto-row", metric, t.name, t.unit, plots.digest(shown)),
+                             lambda t=t: pareto_figure(entries, [t], metric=metric)[0]))
+
+    def write(values):
+        return plots.save_stacked([values[i] for i in rows], path)
+    return write if drawings else write(d.run())
 
 
 FLAG_WORDS = ("N NaN/inf", "- negative", "M not monotonic", "C clamped", "R refused",
@@ -344,23 +393,30 @@ def stability_figure(cells: list[dict], *, metric: str = "lobe_max_abs"):
     return fig, axes
 
 
-def stability_heatmap(cells: list[dict], path: str, *, metric: str = "lobe_max_abs") -> str:
-    """The heat map of the cells (errors only, no timing: drawn once per data)."""
+def stability_heatmap(cells: list[dict], path: str, *, metric: str = "lobe_max_abs",
+                      drawings=None) -> str:
+    """The heat map of the cells (errors only, no timing: drawn once per data); with
+    drawings (plots.Drawings), it joins that batch, written when the batch runs."""
     from ..views import plots
-
-    def draw():
-        _save(stability_figure(cells, metric=metric)[0], path)
-    plots.drawn_once(("stability", metric, plots.digest(cells)), path, False, draw)
+    d = drawings or plots.Drawings()
+    d.picture(("stability", metric, plots.digest(cells)), path,
+              lambda: _save(stability_figure(cells, metric=metric)[0], path))
+    if not drawings:
+        d.run()
     return path
 
 
-def monomial_figure(curves: list[dict], sweep: list[dict], path: str) -> str:
+def monomial_figure(curves: list[dict], sweep: list[dict], path: str,
+                    drawings=None) -> str:
     """curves: {n, t, exact, stable, monomial_literal, monomial_closed}; sweep: rows of
     {form, n, epicenter_max_rel} (closed form, float32) over n (errors only: drawn
-    once per data)."""
+    once per data); drawings as stability_heatmap's."""
     from ..views import plots
-    plots.drawn_once(("monomial", plots.digest([curves, sweep])), path, False,
-                     lambda: _monomial_figure(curves, sweep, path))
+    d = drawings or plots.Drawings()
+    d.picture(("monomial", plots.digest([curves, sweep])), path,
+              lambda: _monomial_figure(curves, sweep, path))
+    if not drawings:
+        d.run()
     return path
 
 

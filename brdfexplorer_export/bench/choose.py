@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import lobes
+from .. import lobes, parallel
 from ..analysis import accuracy
 from ..backends import gl
 from ..brdf import export
@@ -284,33 +284,41 @@ def measure_costs(candidates: list[Candidate], ctx, targets, *, quick: bool = Fa
         return
     stage = getattr(progress, "stage", progress)
     for target in targets:
-        if targets_mod.is_timed(target):
-            same = ctx is not None and gl.kind_of(ctx) == target
-            first: dict[str, Candidate] = {}
-            for c in live:
-                first.setdefault((same and c.extra.get("output_hash")) or c.label, c)
-            reps = list(first.values())
-            if stage:
-                stage(f"timing {len(reps)} of {len(live)} candidates on {target} "
-                      f"({repeats} rounds)")
-            timings = _timings(target, [c.variant for c in reps], ctx, quick, repeats,
-                               progress)
-            pow_ns = timings["_pow"].cost_ns
-            for c in live:
-                rep = first[(same and c.extra.get("output_hash")) or c.label]
-                t = timings[rep.variant.id]
-                c.costs[target] = t.cost_entry(pow_ns)
-                if rep is not c:
-                    c.costs[target]["same_code_as"] = rep.label
-                c.cost_ns, c.cost_vs_pow = t.cost_ns, t.cost_vs_pow
-                c.extra["spread_ns"] = t.spread_ns
+        if not targets_mod.is_timed(target):
             continue
-        files = whole_files and target != counted.OPCOUNT
+        same = ctx is not None and gl.kind_of(ctx) == target
+        first: dict[str, Candidate] = {}
+        for c in live:
+            first.setdefault((same and c.extra.get("output_hash")) or c.label, c)
+        reps = list(first.values())
         if stage:
-            stage(f"counting {len(live)} {'files' if files else 'lobes'} on {target}")
-        variants = [c.variant for c in live]
-        got = (counted.file_costs(variants, target, regime) if files
-               else counted.lobe_costs(variants, target, regime))
+            stage(f"timing {len(reps)} of {len(live)} candidates on {target} "
+                  f"({repeats} rounds)")
+        timings = _timings(target, [c.variant for c in reps], ctx, quick, repeats,
+                           progress)
+        pow_ns = timings["_pow"].cost_ns
+        for c in live:
+            rep = first[(same and c.extra.get("output_hash")) or c.label]
+            t = timings[rep.variant.id]
+            c.costs[target] = t.cost_entry(pow_ns)
+            if rep is not c:
+                c.costs[target]["same_code_as"] = rep.label
+            c.cost_ns, c.cost_vs_pow = t.cost_ns, t.cost_vs_pow
+            c.extra["spread_ns"] = t.spread_ns
+
+    # the counted targets after every timing (which must have the machine to itself),
+    # side by side: each waits on its compilers' processes
+    count_on = [t for t in targets if not targets_mod.is_timed(t)]
+    if count_on and stage:
+        stage(f"counting {len(live)} {'files' if whole_files else 'lobes'} on "
+              f"{', '.join(count_on)}" + (" side by side" if len(count_on) > 1 else ""))
+    variants = [c.variant for c in live]
+
+    def count(target):
+        if whole_files and target != counted.OPCOUNT:
+            return counted.file_costs(variants, target, regime)
+        return counted.lobe_costs(variants, target, regime)
+    for target, got in zip(count_on, parallel.map_ordered(count, count_on)):
         for c in live:
             c.costs[target] = {**got[c.variant.id], "timed": False}
 

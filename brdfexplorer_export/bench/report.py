@@ -141,15 +141,18 @@ def write_outputs(res: dict, folder: str, json_path: str | None) -> list[str]:
         written.append(json_path)
     prim = [e for e in res["methods"] if e["primary"]]
     extra = [e for e in res["methods"] if not e["primary"]]
-    written.append(charts.pareto_chart(prim + extra, os.path.join(folder, "pareto.png"),
-                                       targets=charts.measured_targets(res),
-                                       title=_pareto_title(res)))
-    written.append(charts.stability_heatmap(res["stability"],
-                                            os.path.join(folder, "stability.png"),))
-    if res["monomial_curves"]:
-        written.append(charts.monomial_figure(res["monomial_curves"],
-                                              res["monomial_sweep"],
-                                              os.path.join(folder, "monomial.png"),))
+    from ..views import plots
+    pictures = plots.Drawings()           # the three charts' drawings side by side
+    pareto = charts.pareto_chart(prim + extra, os.path.join(folder, "pareto.png"),
+                                 targets=charts.measured_targets(res),
+                                 title=_pareto_title(res), drawings=pictures)
+    heat = charts.stability_heatmap(res["stability"], os.path.join(folder, "stability.png"),
+                                    drawings=pictures)
+    mono = charts.monomial_figure(res["monomial_curves"], res["monomial_sweep"],
+                                  os.path.join(folder, "monomial.png"),
+                                  drawings=pictures) if res["monomial_curves"] else None
+    written.append(pareto(pictures.run()))
+    written += [p for p in (heat, mono) if p]
     return written
 
 

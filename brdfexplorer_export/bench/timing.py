@@ -240,6 +240,23 @@ def _dispatch(ctx, prog: Program, buf, groups: int, iters: int, seed: float,
     return best
 
 
+MAX_ITERS = 1 << 16
+
+
+def calibrate(extra, target_ms: float, start: int = 16) -> int:
+    """Iterations per lane at which extra(iters) (seconds above the empty harness)
+    reaches half of target_ms or more. At most 4x per step: one noisy probe that
+    makes pow look free (the difference of two short, similar times) once made a
+    quick run's dispatches 8x too long (1836 iterations where 190 did)."""
+    iters = start
+    for _ in range(10):
+        e = extra(iters)
+        if e * 1e3 >= 0.5 * target_ms or iters >= MAX_ITERS:
+            break
+        iters = int(min(MAX_ITERS, iters * min(4.0, max(2.0, target_ms / (e * 1e3)))))
+    return iters
+
+
 def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Program | None,
                   *, groups: int = 128, iters: int | None = None, repeats: int = 7,
                   target_ms: float = 15.0, inner: int = 3, clock: str | None = None,
@@ -265,17 +282,14 @@ def time_programs(ctx, programs: list[Program], empty: Program, pow_prog: Progra
     try:
         if iters is None:
             probe = pow_prog or programs[0]
-            iters = 16
-            for _ in range(6):
-                _dispatch(ctx, empty, buf, groups, iters, 0.1)
-                _dispatch(ctx, probe, buf, groups, iters, 0.1)
-                te = _dispatch(ctx, empty, buf, groups, iters, 0.2, 2, clock)
-                tp = _dispatch(ctx, probe, buf, groups, iters, 0.2, 2, clock)
-                extra = max(tp - te, 1e-5, 0.05 * tp)
-                if extra * 1e3 >= 0.5 * target_ms or iters >= 1 << 16:
-                    break
-                iters = int(min(1 << 16, max(iters * 2,
-                                             iters * target_ms / (extra * 1e3))))
+
+            def extra(k):          # seconds of the probe above the empty harness
+                _dispatch(ctx, empty, buf, groups, k, 0.1)
+                _dispatch(ctx, probe, buf, groups, k, 0.1)
+                te = _dispatch(ctx, empty, buf, groups, k, 0.2, 2, clock)
+                tp = _dispatch(ctx, probe, buf, groups, k, 0.2, 2, clock)
+                return max(tp - te, 1e-5, 0.05 * tp)
+            iters = calibrate(extra, target_ms)
         for i, p in enumerate(allp):          # warm-up: JIT compile, caches
             _dispatch(ctx, p, buf, groups, iters, 0.05)
             if progress:

@@ -81,8 +81,10 @@ def demo_step(out_dir, args, plan) -> list[str]:
     plan.check(*demo_outputs(out_dir))
     avail, why = targets.available_gpus()
     gpus = [t for t in DEMO_GPU_TARGETS if t in avail]
+    progress = Progress()
     res = runs.run_measurements("llvmpipe", gpu_targets=gpus, quick=True,
-                                progress=Progress())
+                                progress=progress)
+    progress.stage("writing tables, JSON and charts")
     written = report.write_outputs(res, folder, None)
     words, _ = recommend.recommend(res, charts.measured_targets(res))
     table = report.format_counted_table(res) or (

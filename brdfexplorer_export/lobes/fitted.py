@@ -304,10 +304,18 @@ def glsl(member: Member, function_name: str, delivery) -> tuple[tuple, str]:
 
 def table_values(member: Member, lo: int, hi: int) -> np.ndarray:
     """Coefficients fitted at every integer n = lo .. hi, shape (hi - lo + 1, degree)
-    (one result-cache entry for the table)."""
-    return cache.get_or_compute(
-        "fit-table", _key(member, lo, hi),
-        lambda: np.array([fit_at(member, float(n))[0] for n in range(lo, hi + 1)]))
+    (one result-cache entry for the table). A table's fits are independent: they run
+    side by side in forked processes, each keeping its fits in the result cache."""
+    from .. import parallel
+
+    def fits(ns):
+        return [fit_at(member, float(n))[0] for n in ns]
+
+    def compute():
+        ns = list(range(lo, hi + 1))
+        parts = parallel.forked_map(fits, parallel.chunks(ns, parallel.jobs()))
+        return np.array([x for part in parts for x in part])
+    return cache.get_or_compute("fit-table", _key(member, lo, hi), compute)
 
 
 def _table_glsl(member: Member, function_name: str, delivery, head: str):

@@ -343,14 +343,11 @@ def figures(src, folder, fmt="png", plan=None) -> list[str]:
         plots.check_output(p, plan.force)
     plan.check(*paths)
     ident = src.identity()
-    return [_drawn(fn, name, src, p, plan.force, ident) + f" [{p}]"
-            for fn, name, p in zip(FIGURES, NAMES, paths)]
-
-
-def _drawn(fn, name, src, path, force, ident) -> str:
-    """fn's caption, its picture written to path: drawn, or as drawn before from the
-    same files by the same code."""
-    if ident is None:
-        return fn(src, path, force)
-    return plots.drawn_once(("figure", name, ident), path, force,
-                            lambda: fn(src, path, force))
+    if ident is None:      # not a pure function of the files (the GL backend): drawn here
+        captions = [fn(src, p, plan.force) for fn, p in zip(FIGURES, paths)]
+    else:                  # drawn side by side, or as drawn before from the same files
+        d = plots.Drawings(plan.force)
+        for fn, name, p in zip(FIGURES, NAMES, paths):
+            d.picture(("figure", name, ident), p, lambda fn=fn, p=p: fn(src, p, plan.force))
+        captions = d.run()
+    return [c + f" [{p}]" for c, p in zip(captions, paths)]

@@ -88,22 +88,87 @@ def save(fig, path, force: bool = False, dpi: int = 110) -> str:
     return path
 
 
+class Drawings:
+    """Pictures drawn once per key: a picture is a pure function of what it shows and
+    of the code (which the result cache's keys hold). Add them, then run(): the kept
+    ones come from the cache, the rest are drawn side by side in forked processes
+    (drawing is CPU-bound Python: threads would take turns) and kept."""
+
+    def __init__(self, force: bool = False):
+        self.force = force
+        self._jobs: list = []        # (kind, parts, compute, path or None)
+
+    def picture(self, key, path, draw) -> int:
+        """draw() writes path and returns a value (a caption, the path); run() gives
+        the value, and a kept picture is written to path again."""
+        def compute():
+            value = draw()
+            with open(path, "rb") as f:
+                return value, np.frombuffer(f.read(), np.uint8)
+        self._jobs.append(("picture", (key, os.path.splitext(os.fspath(path))[1]),
+                           compute, path))
+        return len(self._jobs) - 1
+
+    def pixels(self, key, figure, dpi: int = 110) -> int:
+        """run() gives the RGBA pixels of figure() drawn at dpi (kept as PNG)."""
+        def compute():
+            import io
+            fig = figure()
+            buf = io.BytesIO()
+            try:
+                fig.savefig(buf, format="png", dpi=dpi)
+            finally:
+                plt.close(fig)
+            return np.frombuffer(buf.getvalue(), np.uint8)
+        self._jobs.append(("pixels", (key, dpi), compute, None))
+        return len(self._jobs) - 1
+
+    def run(self) -> list:
+        """The value of every job added, in order."""
+        import io
+        from PIL import Image
+        from .. import cache, parallel
+        store = cache.store()
+        kept = [store.get(kind, parts) for kind, parts, _, _ in self._jobs]
+        missed = [i for i, v in enumerate(kept) if v is None]
+        for i, v in zip(missed, parallel.forked_map(lambda i: self._jobs[i][2](), missed)):
+            store.put(self._jobs[i][0], self._jobs[i][1], v)
+            kept[i] = v
+        out = []
+        for i, ((kind, _, _, path), v) in enumerate(zip(self._jobs, kept)):
+            if kind == "pixels":
+                out.append(np.asarray(Image.open(io.BytesIO(v.tobytes())).convert("RGBA")))
+                continue
+            value, picture = v
+            if i not in missed:
+                outputs.write(path, picture.tobytes(), self.force,
+                              suffix=os.path.splitext(os.fspath(path))[1])
+            out.append(value)
+        return out
+
+
 def drawn_once(key, path, force: bool, draw):
-    """draw() writes path and returns a value (a caption, the path): done once per key,
-    a picture being a pure function of what it shows and of the code (which the result
-    cache's keys hold). A later call with the same key writes the kept picture and
-    returns the kept value."""
-    from .. import cache
-    ext = os.path.splitext(os.fspath(path))[1]
-    hit = cache.store().get("picture", (key, ext))
-    if hit is not None:
-        value, picture = hit
-        outputs.write(path, picture.tobytes(), force, suffix=ext)
-        return value
-    value = draw()
-    with open(path, "rb") as f:
-        cache.store().put("picture", (key, ext), (value, np.frombuffer(f.read(), np.uint8)))
-    return value
+    """draw()'s value, path written: one picture of Drawings."""
+    d = Drawings(force)
+    d.picture(key, path, draw)
+    return d.run()[0]
+
+
+def save_stacked(pictures, path, force: bool = False) -> str:
+    """Write RGBA pictures of one width, top to bottom, as one PNG under the output
+    policy (marked as brdfx's, like save)."""
+    from PIL import Image, PngImagePlugin
+    path = os.fspath(path)
+    if check_output(path, force) != ".png":
+        raise BrdfxError("a stacked picture is written as PNG only", path)
+    if len({p.shape[1] for p in pictures}) != 1:
+        raise ValueError(f"pictures of widths {[p.shape[1] for p in pictures]}")
+    info = PngImagePlugin.PngInfo()
+    info.add_text(_META_KEY[".png"], MARK)
+    image = Image.fromarray(np.concatenate(pictures, axis=0), "RGBA")
+    outputs.write(path, lambda fh: image.save(fh, "PNG", pnginfo=info), force,
+                  suffix=".png")
+    return path
 
 
 def digest(data) -> str:
