@@ -5,7 +5,7 @@ import os
 import sys
 
 from .. import outputs
-from ..bench import charts, recommend, report, runs, targets
+from ..bench import targets
 from ..errors import BrdfxError
 from .common import (Progress, add_force, add_json, add_select_options, add_targets,
                      select_request, write_json)
@@ -45,6 +45,7 @@ def add_commands(sub) -> None:
 
 
 def run_bench(args) -> int:
+    from ..bench import report, runs      # not imported for select: its start-up
     if args.repeats is not None and args.repeats < 3:
         raise BrdfxError("--repeats must be at least 3 (a median needs them)")
     json_file = args.json if args.json != outputs.STDOUT else None
@@ -73,10 +74,12 @@ DEMO_GPU_TARGETS = ("gfx1100", "sm_90")   # RDNA3 and Hopper: one AMD, one NVIDI
 
 
 def demo_outputs(out_dir) -> list[str]:
+    from ..bench import report
     return [os.path.join(out_dir, "bench", n) for n in report.OUTPUTS]
 
 
 def demo_step(out_dir, args, plan) -> list[str]:
+    from ..bench import charts, recommend, report, runs
     folder = plan.folder(os.path.join(out_dir, "bench"))
     plan.check(*demo_outputs(out_dir))
     avail, why = targets.available_gpus()
