@@ -79,8 +79,10 @@ def test_an_interrupt_stops_the_children_and_leaves_no_file(tmp_path, whom):
     """Ctrl-C at a terminal reaches the whole group; a SIGINT to the parent alone has
     it stop its children itself. Either way none is left running, no file is left."""
     script = textwrap.dedent("""
-        import os, sys, time
+        import os, signal, sys, time
         from brdfexplorer_export import parallel
+        # a test runner's worker may ignore SIGINT, and its children inherit that
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         parallel.set_jobs(2)
         def job(x):
             with open(os.path.join(sys.argv[1], f"pid-{os.getpid()}"), "w"):

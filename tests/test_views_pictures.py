@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from brdfexplorer_export.analysis import measure
-from brdfexplorer_export import outputs
+from brdfexplorer_export import cache, outputs, parallel
 from brdfexplorer_export.backends import open_program
 from brdfexplorer_export.cli import main
 from brdfexplorer_export.views import figures, geometry, plots
@@ -138,11 +138,15 @@ def drawn(tmp_path_factory, backend):
     mp = pytest.MonkeyPatch()
     mp.setattr(plots, "save", keep)
     mp.setattr(plots.plt, "close", lambda fig=None: None)   # keep them to inspect
+    # drawn here, in this process (not in forked ones), and not taken from the cache
+    mp.setattr(cache, "_STORE", cache.Store(str(tmp_path_factory.mktemp("cache"))))
+    parallel.set_jobs(1)
     try:
         folder = tmp_path_factory.mktemp("figs")
         lines = figures.figures(measure.source(str(BRDFS), backend), str(folder))
     finally:
         mp.undo()
+        parallel.set_jobs(None)
     out = {}
     for name, line in zip(figures.NAMES, lines):
         path = str(folder / f"{name}.png")
