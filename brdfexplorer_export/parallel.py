@@ -54,9 +54,10 @@ def forked_map(fn, items) -> list:
     CPU-bound Python (matplotlib drawing) that threads cannot share out. Results come
     back pickled, in input order; the first item's exception is raised after all end.
 
-    A child must not use what the parent holds open: no GL context, no SQLite
-    connection (the result cache is read and written by the parent only); it leaves by
-    os._exit, so no exit handler of the parent's (a GL context's teardown) runs twice."""
+    A child must not use a GL context the parent holds (callers fork only pure NumPy
+    and matplotlib work); the result cache's SQLite connection is the parent's alone
+    (cache.py drops it in a child, which opens its own). A child leaves by os._exit,
+    so no exit handler of the parent's (a GL context's teardown) runs twice."""
     import pickle
     import signal
     import tempfile
@@ -110,7 +111,7 @@ def forked_map(fn, items) -> list:
                 code = os.waitstatus_to_exitcode(status)
                 if code == 130 or code == -signal.SIGINT:
                     raise KeyboardInterrupt
-                errors[i] = RuntimeError(f"a drawing process ended with status {code}")
+                errors[i] = RuntimeError(f"a forked process ended with status {code}")
     finally:
         # interrupted: stop them as Ctrl-C would (a child then removes its half-written
         # output, outputs.write), then for good; reap them

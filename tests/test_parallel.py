@@ -48,6 +48,19 @@ def test_the_first_items_error_is_raised_after_all_end(two_jobs, tmp_path):
     assert sorted(done.read_text().split()) == ["0", "2", "4"]     # the others ran
 
 
+def test_an_input_error_in_a_child_keeps_its_place(two_jobs):
+    """A BrdfxError (file, line, column) comes back as the one line the CLI prints."""
+    from brdfexplorer_export.errors import BrdfxError
+
+    def job(x):
+        if x:
+            raise BrdfxError("cannot write: the folder is not writable", "out/f.png", 3, 7)
+        return x
+    with pytest.raises(BrdfxError) as got:
+        parallel.forked_map(job, [0, 1])
+    assert str(got.value) == "out/f.png:3:7: cannot write: the folder is not writable"
+
+
 def test_a_child_that_dies_is_an_error_not_a_hang(two_jobs):
     with pytest.raises(RuntimeError, match="status 3"):
         parallel.forked_map(lambda x: os._exit(3) if x else x, [0, 1])

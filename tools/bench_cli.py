@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Wall-clock time of brdfx's main commands, cold and warm result cache, beside the
-targets they should meet (issue 18's table; a benchmark, not a test).
+targets they should meet (a benchmark, not a test).
 
     BRDFX_CACHE_DIR=$(mktemp -d) python tools/bench_cli.py [--only NAME ...] [--runs R]
 
@@ -9,7 +9,8 @@ process, outputs in a temporary folder): first with the cache in $BRDFX_CACHE_DI
 emptied (`brdfx cache clear`: cold), then again (warm), R times each (the best
 counts); `--version` runs once only. Bytecode is compiled before timing, as in an
 installed package. Prints each time beside its target and the cache's hit counts
-(BRDFX_CACHE_STATS); exit status 1 when a figure is over its target.
+(BRDFX_CACHE_STATS), and the machine's speed at the start and the end (a Python loop's
+time); exit status 1 when a figure is over its target.
 """
 from __future__ import annotations
 
@@ -51,6 +52,16 @@ def run(args, env) -> tuple[float, int, str]:
     return dt, r.returncode, hits
 
 
+def machine_speed() -> float:
+    """Seconds for 10^7 additions in a Python loop: this box's speed at the moment (a
+    shared host's varies by a third over an hour), to compare runs of this tool."""
+    t0 = time.perf_counter()
+    s = 0
+    for i in range(10 ** 7):
+        s += i
+    return time.perf_counter() - t0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", action="append", default=[], metavar="NAME",
@@ -72,7 +83,8 @@ def main() -> int:
     with os.popen(f"{sys.executable} -m brdfexplorer_export --version") as p:
         version = p.read().strip()
     print(f"{version}, {os.cpu_count()} CPUs, load average "
-          f"{' '.join(f'{x:.1f}' for x in os.getloadavg())} at the start; cache {folder}")
+          f"{' '.join(f'{x:.1f}' for x in os.getloadavg())} at the start; cache {folder}; "
+          f"10^7 Python additions in {machine_speed():.2f} s")
     print(f"{'command':42s} {'cold s':>8s} {'target':>7s} {'warm s':>8s} {'target':>7s}  "
           "cache (cold; warm)")
     failed = 0
@@ -103,7 +115,8 @@ def main() -> int:
         cold_s = "-" if cold is None else f"{cold:8.2f}"
         print(f"{name:42s} {cold_s:>8s} {cold_t or '-':>7} {warm:8.2f} {warm_t:>7}  "
               f"{hits[0]}; {hits[1]}{'' if ok else '  (over target)'}", flush=True)
-    print(f"load average {' '.join(f'{x:.1f}' for x in os.getloadavg())} at the end")
+    print(f"load average {' '.join(f'{x:.1f}' for x in os.getloadavg())} at the end; "
+          f"10^7 Python additions in {machine_speed():.2f} s")
     return 1 if failed else 0
 
 
