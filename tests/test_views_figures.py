@@ -43,8 +43,9 @@ def test_a_figure_is_drawn_once_for_the_same_files_and_code(tmp_path, monkeypatc
     from viewhelpers import Calls
     drawn = Calls(tmp_path / "drawn")
     real = figures.FIGURES[0]
-    monkeypatch.setattr(figures, "FIGURES", (lambda *a: drawn.add() or real(*a),)
-                        + figures.FIGURES[1:])
+    # the first figure alone (figures() draws as many as FIGURES has): the others
+    # are drawn and kept alike, and drawing them too would only cost time
+    monkeypatch.setattr(figures, "FIGURES", (lambda *a: drawn.add() or real(*a),))
     first = figures.figures(measure.source(str(src_dir)), str(tmp_path / "a"))
     picture = (tmp_path / "a" / f"{figures.NAMES[0]}.png").read_bytes()
     again = figures.figures(measure.source(str(src_dir)), str(tmp_path / "b"))
