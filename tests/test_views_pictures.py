@@ -125,8 +125,11 @@ def test_polar_and_cartesian_diff(tmp_path, capsys, backend):
 
 
 @pytest.fixture(scope="module")
-def drawn(tmp_path_factory, backend):
-    """Every figure of `brdfx figures`, kept open: {name: (figure, caption)}."""
+def drawn(tmp_path_factory):
+    """Every figure of `brdfx figures`, kept open: {name: (figure, caption)}. Drawn from
+    the NumPy evaluator: these are checks of the pictures' layout; the GL backend's
+    figures are written and their captions checked in test_views_figures.py."""
+    backend = "numpy"
     kept = {}
     real_save = plots.save
 
