@@ -62,10 +62,27 @@ def _shapes():
     return mod
 
 
+def _python_calls(text) -> int:
+    """Python and C function calls made while loading text: work counted, not timed."""
+    import sys
+    n = [0]
+
+    def count(frame, event, arg):
+        n[0] += 1
+    sys.setprofile(count)
+    try:
+        loads(text)
+    finally:
+        sys.setprofile(None)
+    return n[0]
+
+
 @pytest.mark.parametrize("shape", ["functions", "statements", "swizzles"])
 def test_loading_time_is_linear_in_the_text(shape):
     """tools/bench_loader.py's shapes at a quarter and at full size: CPU time grows
-    about linearly (a quadratic stage would take 16 times as long)."""
+    about linearly (a quadratic stage would take 16 times as long), and the calls made
+    per byte of text are few. The calls are counted, not timed: the CPU time of one
+    load doubled here when both cores' hyperthreads were busy."""
     make = getattr(_shapes(), shape)
     full = {"functions": 12000, "statements": 24000, "swizzles": 12000}[shape]
     times = []
@@ -75,4 +92,7 @@ def test_loading_time_is_linear_in_the_text(shape):
         loads(text)
         times.append(time.process_time() - t0)
     assert times[1] < 6 * times[0] + 0.3, times
-    assert times[1] < 6.0 * len(make(full)) / 1e6 + 0.5   # generous: ~3-5 s per MB here
+    # 12 to 26 profile events per byte when this was written; a quadratic stage at the
+    # quarter size (50-120 kB) makes thousands
+    quarter = make(full // 4)
+    assert _python_calls(quarter) < 40 * len(quarter)
