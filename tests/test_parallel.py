@@ -110,12 +110,13 @@ def test_an_interrupt_stops_the_children_and_leaves_no_file(tmp_path, whom):
     env = {**os.environ, "TMPDIR": str(tmp_path)}
     p = subprocess.Popen([sys.executable, "-c", script, str(tmp_path)], env=env,
                          stdout=subprocess.PIPE, text=True, start_new_session=True)
-    deadline = time.monotonic() + 60
+    # no deadline: the jobs end by themselves (60 s sleeps), so a broken interrupt
+    # fails on the exit status below rather than hanging, and load cannot break it
     while len([f for f in os.listdir(tmp_path) if f.startswith("pid-")]) < 2:
-        assert time.monotonic() < deadline and p.poll() is None
+        assert p.poll() is None
         time.sleep(0.05)
     (os.killpg if whom == "group" else os.kill)(p.pid, signal.SIGINT)
-    out, _ = p.communicate(timeout=60)
+    out, _ = p.communicate()
     assert p.returncode == 130 and out.strip() == "interrupted"
     for f in os.listdir(tmp_path):
         if f.startswith("pid-"):
