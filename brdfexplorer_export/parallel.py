@@ -4,6 +4,10 @@ that releases the GIL. `--jobs N` sets how many; results come back in input orde
 from __future__ import annotations
 
 import os
+import pickle
+import signal
+import tempfile
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 _JOBS: int | None = None
@@ -58,10 +62,6 @@ def forked_map(fn, items) -> list:
     and matplotlib work); the result cache's SQLite connection is the parent's alone
     (cache.py drops it in a child, which opens its own). A child leaves by os._exit,
     so no exit handler of the parent's (a GL context's teardown) runs twice."""
-    import pickle
-    import signal
-    import tempfile
-    import time
     items = list(items)
     n = min(jobs(), len(items))
     if n <= 1 or not hasattr(os, "fork"):
@@ -114,7 +114,7 @@ def forked_map(fn, items) -> list:
                 errors[i] = RuntimeError(f"a forked process ended with status {code}")
     finally:
         # interrupted: stop them as Ctrl-C would (a child then removes its half-written
-        # output, outputs.write), then for good; reap them
+        # output, outputs.write), then for good after 5 s; reap them
         for sig in (signal.SIGINT, signal.SIGKILL):
             for pid in running:
                 try:
@@ -122,31 +122,31 @@ def forked_map(fn, items) -> list:
                 except OSError:
                     pass
             deadline = time.monotonic() + 5.0
-            while running and time.monotonic() < deadline:
-                for pid in list(running):
-                    try:
-                        done = os.waitpid(pid, os.WNOHANG)[0] == pid
-                    except ChildProcessError:
-                        done = True
-                    if done:
-                        _, path = running.pop(pid)
-                        try:
-                            os.unlink(path)
-                        except OSError:
-                            pass
-                time.sleep(0.02)
+            while running:
+                done = _first_done(running, deadline)
+                if done is None:
+                    break
+                _, path = running.pop(done[0])
+                try:
+                    os.unlink(path)
+                except OSError:
+                    pass
     if errors:
         raise errors[min(errors)]
     return results
 
 
-def _first_done(pids) -> tuple[int, int]:
-    """(pid, wait status) of the first of pids to end. Polled: waiting for any child
-    (os.wait) could reap a process of someone else's (a subprocess.Popen)."""
-    import time
-    while True:
+def _first_done(pids, deadline: float | None = None):
+    """(pid, wait status) of the first of pids to end, or None at the deadline
+    (time.monotonic). Polled: waiting for any child (os.wait) could reap a process of
+    someone else's (a subprocess.Popen)."""
+    while deadline is None or time.monotonic() < deadline:
         for pid in pids:
-            got, status = os.waitpid(pid, os.WNOHANG)
+            try:
+                got, status = os.waitpid(pid, os.WNOHANG)
+            except ChildProcessError:          # reaped already: nothing to wait for
+                return pid, 0
             if got == pid:
                 return pid, status
         time.sleep(0.01)
+    return None

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import lobes, parallel
+from .. import lobes
 from ..analysis import accuracy
 from ..backends import gl
 from ..brdf import export
@@ -306,19 +306,13 @@ def measure_costs(candidates: list[Candidate], ctx, targets, *, quick: bool = Fa
             c.cost_ns, c.cost_vs_pow = t.cost_ns, t.cost_vs_pow
             c.extra["spread_ns"] = t.spread_ns
 
-    # the counted targets after every timing (which must have the machine to itself),
-    # side by side: each waits on its compilers' processes
+    # the counted targets after every timing (which must have the machine to itself)
     count_on = [t for t in targets if not targets_mod.is_timed(t)]
     if count_on and stage:
         stage(f"counting {len(live)} {'files' if whole_files else 'lobes'} on "
               f"{', '.join(count_on)}" + (" side by side" if len(count_on) > 1 else ""))
-    variants = [c.variant for c in live]
-
-    def count(target):
-        if whole_files and target != counted.OPCOUNT:
-            return counted.file_costs(variants, target, regime)
-        return counted.lobe_costs(variants, target, regime)
-    for target, got in zip(count_on, parallel.map_ordered(count, count_on)):
+    got_on = counted.costs_on([c.variant for c in live], count_on, regime, whole_files)
+    for target, got in got_on.items():
         for c in live:
             c.costs[target] = {**got[c.variant.id], "timed": False}
 

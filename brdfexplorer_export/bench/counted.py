@@ -22,6 +22,7 @@ target, e.g. half a cycle on gfx1100 in wave64; one op for opcount) / pow's cycl
 """
 from __future__ import annotations
 
+from .. import parallel
 from ..backends import isa
 from ..backends.isa import cost
 from ..brdf import export
@@ -57,6 +58,18 @@ def lobe_costs(variants: list[Variant], target: str,
     if target == OPCOUNT:
         return _opcount_costs(variants, regime)
     return _isa_entries(variants, [job(v) for v in [POW] + list(variants)], target, regime)
+
+
+def costs_on(variants: list[Variant], targets, regime: str = "trans",
+             whole_files: bool = False) -> dict[str, dict[str, dict]]:
+    """{target: {variant id: entry}} on every counted target, the targets side by side
+    (each waits on its compilers' processes); whole_files: each variant's exported file
+    rather than its lobe (opcount counts the lobe alone)."""
+    def one(target):
+        if whole_files and target != OPCOUNT:
+            return file_costs(variants, target, regime)
+        return lobe_costs(variants, target, regime)
+    return dict(zip(targets, parallel.map_ordered(one, list(targets))))
 
 
 def file_costs(variants: list[Variant], target: str, regime: str) -> dict[str, dict]:

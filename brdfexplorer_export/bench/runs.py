@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .. import lobes, outputs, parallel
+from .. import lobes, outputs
 from ..analysis import accuracy, stability
 from ..backends import gl, open_brdf
 from ..brdf import export
@@ -113,8 +113,7 @@ def run_measurements(target: str = "llvmpipe", *, gpu_targets=(), quick: bool = 
     if gpu_targets:     # after the timing, which must have the machine to itself
         stage(f"counting {len(allv)} lobe variants on {', '.join(gpu_targets)} side by "
               f"side ({'; '.join(targets.compiler(t) for t in gpu_targets)})")
-    counted_costs = dict(zip(gpu_targets, parallel.map_ordered(
-        lambda t: counted.lobe_costs(allv, t, regime), gpu_targets)))
+    counted_costs = counted.costs_on(allv, gpu_targets, regime)
     ns = accuracy.n_grid(1.0, variants.FULL_RANGE[1], quick=quick)
     stage(f"errors over {len(ns)} n (1 .. 1e4) in float32 ({run['f32'].name}) and "
           f"float64 ({run['f64'].name})")

@@ -147,13 +147,6 @@ class Drawings:
         return out
 
 
-def drawn_once(key, path, force: bool, draw):
-    """draw()'s value, path written: one picture of Drawings."""
-    d = Drawings(force)
-    d.picture(key, path, draw)
-    return d.run()[0]
-
-
 def save_stacked(pictures, path, force: bool = False) -> str:
     """Write RGBA pictures of one width, top to bottom, as one PNG under the output
     policy (marked as brdfx's, like save)."""
@@ -172,7 +165,7 @@ def save_stacked(pictures, path, force: bool = False) -> str:
 
 
 def digest(data) -> str:
-    """A SHA-256 of JSON-like data (what a chart draws), as drawn_once's key."""
+    """A SHA-256 of JSON-like data (what a chart draws), as a Drawings key."""
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=float)
     return hashlib.sha256(text.encode()).hexdigest()
 
