@@ -1,15 +1,16 @@
-"""Robustness of the loader, in CPU time: mutated valid files (the long-table
+"""Robustness of the loader: mutated valid files (the long-table
 brdfs/paper_combined.brdf as well as the small corpus shaders), random token soup and
 random text either load (and evaluate) or raise BrdfxError, never anything else, each
-within BOUND seconds of CPU time (time.process_time, so a loaded machine passes). The
-fixed cases are the ones that once took minutes or raised bare Python errors. tools/fuzz_loader.py runs the same mutations for as long as asked.
+after work bounded by the text's length. The work is counted in calls
+(tests/workcount.py), not timed, so a loaded machine passes. The fixed cases are the
+ones that once took minutes or raised bare Python errors. tools/fuzz_loader.py runs the
+same mutations for as long as asked.
 """
 from __future__ import annotations
 
 import glob
 import os
 import re
-import time
 
 import numpy as np
 import pytest
@@ -20,21 +21,28 @@ from brdfexplorer_export import BrdfxError
 from brdfexplorer_export import loads
 
 from glsl_harness import FUZZ_TOKENS, load_and_run, mutate
+from workcount import calls
 
 HERE = os.path.dirname(__file__)
-BOUND = 2.0    # CPU seconds per case: load + evaluate
 SMALL = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf")))
 TABLE = os.path.join(HERE, "..", "brdfs", "paper_combined.brdf")
 HEAD = "analytic\n::begin parameters\nfloat n 1 10 2\n::end parameters\n::begin shader\n"
 BRDF = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { "
 
 
-def timed(text):
-    t = time.process_time()
-    outcome = load_and_run(text)
-    took = time.process_time() - t
-    assert took <= BOUND, f"{took:.2f} s > {BOUND} s for {text[:200]!r}..."
-    return outcome
+def budget(text) -> int:
+    """Calls allowed to load and evaluate text: at most 13 per byte and 73000 for a
+    small file were made when this was written; the cases that once ran for minutes
+    made many millions."""
+    return 100_000 + 30 * len(text)
+
+
+def bounded(text, fn=load_and_run):
+    out, made = calls(fn, text)
+    assert made <= budget(text), f"{made} calls > {budget(text)} for {text[:200]!r}..."
+    if isinstance(out, Exception):
+        raise out
+    return out
 
 
 def shader(body):
@@ -63,10 +71,8 @@ def test_typos_in_the_long_table_are_refused_at_once_and_located():
         cases += [text[:i] + "x" + text[i:], text[:j] + text[j + 1:],
                   text[:j] + ",," + text[j + 1:], text[:i] + ")" + text[i:]]
     for bad in cases:
-        t = time.process_time()
         with pytest.raises(BrdfxError) as e:
-            loads(bad, "p.brdf")
-        assert time.process_time() - t <= BOUND
+            bounded(bad, lambda t: loads(t, "p.brdf"))
         assert e.value.line is not None and e.value.column is not None, str(e.value)
         assert "syntax error" in e.value.message
 
@@ -80,9 +86,7 @@ def test_long_expressions_and_deep_nesting_load_and_evaluate():
              ("float f = " + "- " * 3000 + "n; return vec3(f);", 2.0),
              ("vec3 v = L" + ".xyz" * 2000 + "; return v;", 1.0)]
     for body, want in cases:
-        t = time.process_time()
-        out = loads(shader(body)).evaluate(L, L)
-        assert time.process_time() - t <= BOUND
+        out = bounded(shader(body), lambda t: loads(t).evaluate(L, L))
         assert out[0, 2] == want
 
 
@@ -103,21 +107,21 @@ def test_nesting_beyond_the_limit_says_so():
     "{" * 30000,
     "return vec3(" + "-" * 60000 + "n);",
 ])
-def test_huge_inputs_finish_in_bounded_time(body):
-    timed(shader(body))
+def test_huge_inputs_finish_after_bounded_work(body):
+    bounded(shader(body))
 
 
 def test_mutated_long_table_file():
     text = _table_text()
     rng = np.random.default_rng(1)
-    outcomes = [timed(mutate(text, rng)) for _ in range(60)]
+    outcomes = [bounded(mutate(text, rng)) for _ in range(60)]
     assert "refused" in outcomes
 
 
 def test_mutated_small_files():
     texts = [open(p).read() for p in SMALL]
     rng = np.random.default_rng(2)
-    outcomes = [timed(mutate(texts[rng.integers(len(texts))], rng)) for _ in range(250)]
+    outcomes = [bounded(mutate(texts[rng.integers(len(texts))], rng)) for _ in range(250)]
     assert "refused" in outcomes and "loaded" in outcomes
 
 

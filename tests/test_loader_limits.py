@@ -1,15 +1,20 @@
 """The loader's two size limits (documented in glsl/parser.py and glsl/tokens.py): a
-file of any size is loaded or refused within the time bound, with an error naming
-the limit; shaders of the size Mesa users write load. Bounds are CPU time
-(time.process_time), so a loaded machine passes."""
-import time
+file of any size is loaded or refused after work bounded by its length, with an error
+naming the limit; shaders of the size Mesa users write load. The work is counted in calls
+(tests/workcount.py), not timed: in CI a 0.7 s load took 2.3 s of CPU with every
+hyperthread busy. tools/bench_loader.py measures the time."""
+import re
 
 import numpy as np
 import pytest
 
 from brdfexplorer_export import BrdfxError, loads
 
-BOUND_S = 2.0
+from workcount import calls
+
+# calls per byte of text; 1.9-3.3 for the cases below when this was written, where a
+# stage quadratic in the text would make thousands
+CALLS_PER_BYTE = 8
 
 
 def shader(expr: str) -> str:
@@ -18,13 +23,12 @@ def shader(expr: str) -> str:
             f"    return vec3({expr});\n}}\n::end shader\n")
 
 
-def timed_refusal(text, match):
-    t0 = time.process_time()
-    with pytest.raises(BrdfxError, match=match) as info:
-        loads(text, "big.brdf")
-    assert time.process_time() - t0 < BOUND_S
-    assert str(info.value).startswith("big.brdf:8:")     # located in the file
-    return info.value
+def bounded_refusal(text, match):
+    err, made = calls(loads, text, "big.brdf")
+    assert isinstance(err, BrdfxError) and re.search(match, str(err)), err
+    assert made < CALLS_PER_BYTE * len(text), made
+    assert str(err).startswith("big.brdf:8:")     # located in the file
+    return err
 
 
 def test_a_3000_term_expression_loads_and_evaluates():
@@ -33,22 +37,21 @@ def test_a_3000_term_expression_loads_and_evaluates():
     assert np.allclose(out, 3000.0)
 
 
-def test_too_many_operations_are_refused_in_time():
-    timed_refusal(shader(" + ".join(["n"] * 100000)), "more than 50000 operators")
+def test_too_many_operations_are_refused_after_bounded_work():
+    bounded_refusal(shader(" + ".join(["n"] * 100000)), "more than 50000 operators")
 
 
-def test_too_many_tokens_are_refused_in_time():
-    timed_refusal(shader("+".join(["n*L.x"] * 160000)), "more than 400000 tokens")
+def test_too_many_tokens_are_refused_after_bounded_work():
+    bounded_refusal(shader("+".join(["n*L.x"] * 160000)), "more than 400000 tokens")
 
 
-def test_a_megabyte_table_loads_in_time():
+def test_a_megabyte_table_loads_after_bounded_work():
     values = ", ".join(f"{0.001 * i:.6f}" for i in range(90000))
     text = shader("T[int(n)]").replace(
         "vec3 BRDF", f"const float T[90000] = float[90000]({values});\nvec3 BRDF")
     assert len(text) > 900_000
-    t0 = time.process_time()
-    prog = loads(text)
-    assert time.process_time() - t0 < BOUND_S
+    prog, made = calls(loads, text)
+    assert made < CALLS_PER_BYTE * len(text), made
     assert np.allclose(prog.evaluate([0, 0, 1], [0, 0, 1], params={"n": 7.0}), 0.007)
 
 
@@ -62,37 +65,16 @@ def _shapes():
     return mod
 
 
-def _python_calls(text) -> int:
-    """Python and C function calls made while loading text: work counted, not timed."""
-    import sys
-    n = [0]
-
-    def count(frame, event, arg):
-        n[0] += 1
-    sys.setprofile(count)
-    try:
-        loads(text)
-    finally:
-        sys.setprofile(None)
-    return n[0]
-
-
 @pytest.mark.parametrize("shape", ["functions", "statements", "swizzles"])
-def test_loading_time_is_linear_in_the_text(shape):
-    """tools/bench_loader.py's shapes at a quarter and at full size: CPU time grows
-    about linearly (a quadratic stage would take 16 times as long), and the calls made
-    per byte of text are few. The calls are counted, not timed: the CPU time of one
-    load doubled here when both cores' hyperthreads were busy."""
+def test_loading_work_is_linear_in_the_text(shape):
+    """tools/bench_loader.py's shapes at a quarter and at full size: the calls made grow
+    about linearly (a quadratic stage would make 16 times as many), and are few per
+    byte of text. Counted, not timed: tools/bench_loader.py times them."""
     make = getattr(_shapes(), shape)
     full = {"functions": 12000, "statements": 24000, "swizzles": 12000}[shape]
-    times = []
-    for count in (full // 4, full):
-        text = make(count)
-        t0 = time.process_time()
-        loads(text)
-        times.append(time.process_time() - t0)
-    assert times[1] < 6 * times[0] + 0.3, times
-    # 12 to 26 profile events per byte when this was written; a quadratic stage at the
-    # quarter size (50-120 kB) makes thousands
-    quarter = make(full // 4)
-    assert _python_calls(quarter) < 40 * len(quarter)
+    quarter, whole = make(full // 4), make(full)
+    made = [calls(loads, text)[1] for text in (quarter, whole)]
+    assert made[1] < 6 * made[0], made
+    # 6 to 13 calls per byte when this was written; a quadratic stage at the quarter
+    # size (50-120 kB) makes thousands
+    assert made[0] < 20 * len(quarter), made

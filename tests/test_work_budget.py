@@ -17,6 +17,8 @@ from brdfexplorer_export import BrdfxError, loads
 from brdfexplorer_export.cli import main
 from brdfexplorer_export.glsl import compile as C, work
 
+from workcount import calls
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HEAD = "analytic\n::begin parameters\nfloat n 1 10 2\n::end parameters\n::begin shader\n"
 BRDF = "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) {\n"
@@ -120,15 +122,16 @@ def test_gl_backend_refuses_before_compiling(monkeypatch):
 
 
 @pytest.mark.parametrize("make, depth", [(nested_loops, 3000), (nested_blocks, 3000)])
-def test_deep_nesting_compiles_in_linear_time(make, depth):
+def test_deep_nesting_compiles_in_linear_work(make, depth):
     """3000 nested loops (29 s at 2000 once) and shadowing blocks (over 60 s once)."""
     def go(d):
         b = loads(make(d))
         return b.evaluate(L0, L0, precision="float64")
-    small, t_small = cpu(lambda: go(depth // 4))
-    big, t_big = cpu(lambda: go(depth))
+    # calls counted, not CPU time (which a busy machine inflates): x4 depth ~ x4 calls
+    small, made_small = calls(go, depth // 4)
+    big, made_big = calls(go, depth)
     assert big[2] == (1.0 if make is nested_loops else 2.0)
-    assert t_big < 6.0 and t_big < 4 * (4 * t_small + 0.05)   # linear: x4 depth ~ x4 CPU
+    assert made_big < 6 * made_small, (made_small, made_big)
 
 
 SLOW_DEEP = nested_loops(3000, "for (int k = 0; k < 100000000; k++) s += 1.0;")
