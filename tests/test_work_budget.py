@@ -15,7 +15,7 @@ import pytest
 
 from brdfexplorer_export import BrdfxError, loads
 from brdfexplorer_export.cli import main
-from brdfexplorer_export.glsl import compile as C, work
+from brdfexplorer_export.glsl import work
 
 from workcount import calls
 
