@@ -4,8 +4,9 @@
     PYTHONPATH=. python tools/bench_loader.py --profile functions
 
 Shapes: many small functions, many statements, long swizzle chains, a big table.
-Times are time.process_time() (CPU of this process), so a busy machine gives the
-same figures; stages: tokens, parse, resolve (together: `load`), and compile (the
+Times are time.process_time() (CPU of this process): other programs' wall time is
+left out, but a core whose other hyperthread is busy runs slower (CI's busy box took
+3 times the CPU of a quiet one), so compare figures of one run; stages: tokens, parse, resolve (together: `load`), and compile (the
 first evaluation builds the NumPy closures).
 """
 from __future__ import annotations
