@@ -1,8 +1,8 @@
 """The loader's two size limits (documented in glsl/parser.py and glsl/tokens.py): a
 file of any size is loaded or refused after work bounded by its length, with an error
 naming the limit; shaders of the size Mesa users write load. The work is counted in calls
-(tests/workcount.py), not timed: in CI a 0.7 s load took 2.3 s of CPU with every
-hyperthread busy. tools/bench_loader.py measures the time."""
+(tests/workcount.py), not timed: in a busy CI, loads of 0.65-0.76 s of CPU on a
+quiet box took 2.04-2.29 s. tools/bench_loader.py measures the time."""
 import re
 
 import numpy as np

@@ -1,7 +1,8 @@
 """Work counted, not timed: the calls (Python and C functions) a piece of loader work
-makes, through sys.setprofile. CPU time is no bound a test can keep: one load's CPU time
-tripled in CI when every hyperthread of the box was busy. A count is the same on every
-machine and every load; tools/bench_loader.py measures the time."""
+makes, through sys.setprofile. CPU time is no bound a test can keep: loads that take
+0.65-0.76 s of CPU on a quiet 2-core box took 2.04-2.29 s in CI, with every core busy.
+A count is the same on every machine and every load; tools/bench_loader.py measures the
+time."""
 from __future__ import annotations
 
 import sys

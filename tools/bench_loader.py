@@ -4,10 +4,11 @@
     PYTHONPATH=. python tools/bench_loader.py --profile functions
 
 Shapes: many small functions, many statements, long swizzle chains, a big table.
-Times are time.process_time() (CPU of this process): other programs' wall time is
-left out, but a core whose other hyperthread is busy runs slower (CI's busy box took
-3 times the CPU of a quiet one), so compare figures of one run; stages: tokens, parse, resolve (together: `load`), and compile (the
-first evaluation builds the NumPy closures).
+Times are time.process_time() (CPU of this process): other programs' time is left
+out, but a busy machine still slows this one down (loads of 0.65-0.76 s of CPU on a
+quiet box took 2.04-2.29 s in a busy CI), so compare figures of one run. Stages:
+tokens, parse, resolve (together: `load`), and compile (the first evaluation builds
+the NumPy closures).
 """
 from __future__ import annotations
 
