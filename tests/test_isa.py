@@ -352,4 +352,13 @@ def test_one_nvdisasm_run_lists_each_cubin_as_alone_and_as_its_elf_mode(tmp_path
         ours = [op for fn in (isa.ENTRY, isa.LOBE_FUNCTION) for op, _ in functions[fn]]
         assert ours == ops
         calls = [t for op, t in functions[isa.ENTRY] if op.startswith("CALL")]
-        assert calls == [f"CALL.REL.NOINC {16 * len(functions[isa.ENTRY]):#x}"]
+        assert calls == [f"CALL.REL.NOINC `({isa.LOBE_FUNCTION})"]
+        # every target is named, as in ELF mode: by a function's name, or by a label
+        # whose line is in the listing (ELF mode numbers them in another order)
+        ours = "\n".join(t for fn in functions.values() for _, t in fn)
+        labels = re.findall(r"^(\.L_x_\d+):$", ours, re.M)
+        named = re.findall(r"`\(([^)]+)\)", ours)
+        assert len(named) == len(re.findall(r"`\(", elf))
+        assert len(set(labels)) == len(labels) and set(named) <= set(labels) | set(functions)
+        assert len(labels) == len(set(re.findall(r"`\((\.L_x_\d+)\)", elf)))
+        assert not re.search(r"(BRA|CALL|BSSY)\S* .*0x[0-9a-f]+$", ours, re.M)

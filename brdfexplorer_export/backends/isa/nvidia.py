@@ -144,7 +144,9 @@ def disassemble(cubins: list[bytes], sm: str) -> list[dict]:
     ELF symbol gives: a kernel up to its first subroutine, a subroutine
     (`$kernel$function`, after the kernel's EXIT in whole-program mode) to the next or
     to its section's end, padding included. The instructions are those of nvdisasm's
-    ELF mode; branch and call targets print as addresses instead of labels."""
+    ELF mode, and so are the targets: a function's start by its name, any other
+    address by a label `.L_x_k` (numbered in address order in its cubin), whose line
+    goes before its instruction's text, as AMD listings put their BBn: lines."""
     blob, ranges = bytearray(), []
     for data in cubins:
         code, functions = _code(data)
@@ -168,15 +170,29 @@ def disassemble(cubins: list[bytes], sm: str) -> list[dict]:
             # a predicate guard (@P0, @!PT) comes before the opcode
             op = words[1] if words[0].startswith("@") and len(words) > 1 else words[0]
             at[int(m.group(1), 16)] = (op, text)
-    return [{name: [_relative(*at[a], base) for a in range(lo, hi, _INSN_BYTES) if a in at]
-             for name, (lo, hi) in functions.items()} for base, functions in ranges]
+    return [_labelled(at, functions) for _, functions in ranges]
 
 
-def _relative(op: str, text: str, base: int) -> tuple[str, str]:
-    """A branch or call target as an address in its own cubin's code, not the blob's."""
-    if op.split(".")[0] in _TARGETED:
-        text = _TARGET.sub(lambda m: hex(int(m.group(1), 16) - base), text)
-    return op, text
+def _labelled(at: dict, functions: dict) -> dict:
+    """One cubin's {function: [(opcode, text), ...]}, its targets named (see
+    disassemble). Addresses are the blob's, in at (address: instruction), in functions'
+    ranges and in the targets nvdisasm prints."""
+    starts = {lo: name for name, (lo, _) in functions.items()}
+    targets = sorted({int(m.group(1), 16)
+                      for lo, hi in functions.values() for a in range(lo, hi, _INSN_BYTES)
+                      if a in at and at[a][0].split(".")[0] in _TARGETED
+                      for m in [_TARGET.search(at[a][1])] if m} - set(starts))
+    names = {**starts, **{a: f".L_x_{k}" for k, a in enumerate(targets)}}
+
+    def named(a):
+        op, text = at[a]
+        if op.split(".")[0] in _TARGETED:
+            text = _TARGET.sub(lambda m: f"`({names[int(m.group(1), 16)]})", text)
+        if a in names and a not in starts:
+            text = f"{names[a]}:\n{text}"
+        return op, text
+    return {name: [named(a) for a in range(lo, hi, _INSN_BYTES) if a in at]
+            for name, (lo, hi) in functions.items()}
 
 
 _TARGETED = {"BRA", "BRX", "JMP", "JMX", "CALL", "RET", "BSSY"}
