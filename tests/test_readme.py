@@ -60,8 +60,10 @@ def _spans():
                 if part.strip().startswith("brdfx "):
                     out.append((part.strip(), ""))
     text = re.sub(r"```.*?```", "", README, flags=re.S)
-    for m in re.finditer(r"`([^`]+)`", text):
-        span = " ".join(m.group(1).split())
+    # a code span as Markdown reads it: a run of backticks to the next run as long, so
+    # a double-backtick span holding a backtick does not shift every span after it
+    for m in re.finditer(r"(?<!`)(`+)(?!`)(.+?)(?<!`)\1(?!`)", text, re.S):
+        span = " ".join(m.group(2).split())
         if span.startswith("brdfx "):
             out.append((span.replace("\\|", "|"), text[m.end():m.end() + 80]))
     return out
