@@ -316,9 +316,9 @@ def _nvidia_report(j: Job, target, compiled, fn, version) -> IsaReport:
     ops = cost.nvidia_instructions(sass)
     counts = cost.count(ops, cost.nvidia_class)
     model = cost.MODELS[target]
-    # padding dropped, but not a label line it may carry (nvidia.disassemble)
-    text = "\n".join(t if not op.startswith("NOP") else t.rpartition("\n")[0]
-                     for op, t in sass if "\n" in t or not op.startswith("NOP"))
+    # padding dropped, all but the label line it may carry (nvidia.disassemble)
+    lines = [t.rpartition("\n")[0] if op.startswith("NOP") else t for op, t in sass]
+    text = "\n".join(t for t in lines if t)
     # ptxas -v names the registers of kernels only; a called function's are the
     # highest register it touches (R0..Rk: k + 1)
     used = regs.get(fn) or 1 + max((int(r) for _, t in sass for r in _REG.findall(t)),
