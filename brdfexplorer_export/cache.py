@@ -15,22 +15,26 @@ Where: $BRDFX_CACHE_DIR, else $XDG_CACHE_HOME/brdfexplorer_export, else
 ~/.cache/brdfexplorer_export. SQLite in WAL mode with a busy timeout: two brdfx
 processes at once both write, neither loses an entry. A cache that cannot be used
 (corrupt, unreadable, read-only, disk full) is said once on stderr and bypassed; a
-value that does not decode is a miss. Every run also keeps its results in memory, so
+value that does not decode is a miss. brdfx opens only a file it made (its
+header carries APPLICATION_ID) and never changes or removes another. Every run also keeps its results in memory, so
 the stages of one run (bench, select, fit in the demo) share them without decoding.
 """
 from __future__ import annotations
 
 import base64
+import errno
 import hashlib
 import json
 import os
 import sqlite3
+import stat
 import sys
+import tempfile
 import threading
 
 from .version import __version__
 
-SCHEMA = 1
+SCHEMA = 2   # 2: files carry APPLICATION_ID
 FILE = "results.sqlite"
 TIMING = "timing"
 _TABLE = ("CREATE TABLE IF NOT EXISTS results (key TEXT PRIMARY KEY, kind TEXT NOT NULL, "
@@ -116,6 +120,93 @@ def key(kind: str, parts) -> str:
 
 
 # ------------------------------------------------------------------ the store
+# brdfx's own SQLite files carry this number in their header (PRAGMA application_id,
+# bytes 68-71): a file without it is not brdfx's, and brdfx neither opens, changes
+# nor removes it.
+APPLICATION_ID = 0x62726478     # "brdx"
+_HEADER = b"SQLite format 3\0"
+
+
+class Unusable(Exception):
+    """The cache cannot be used as it stands: one true sentence says why."""
+
+
+def _ours(path: str) -> bool | None:
+    """True: a file brdfx made (its header says so, whatever the rest holds); False:
+    another file; None: no file there."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(100)
+    except FileNotFoundError:
+        return None
+    return (len(head) == 100 and head[:16] == _HEADER
+            and int.from_bytes(head[68:72], "big") == APPLICATION_ID)
+
+
+def _state(folder: str, path: str) -> None:
+    """Unusable when the folder or the file is not what a cache can be."""
+    if os.path.lexists(folder) and not os.path.isdir(folder):
+        raise Unusable(f"{folder} is a file, not a folder (BRDFX_CACHE_DIR names the "
+                       "cache's folder)")
+    if os.path.lexists(path) and not os.path.isfile(path):
+        raise Unusable(f"{path} is not a regular file; left alone")
+    if os.path.exists(path):
+        ours = _ours(path)
+        if not ours:
+            raise Unusable(f"{path} is not a brdfx cache (no brdfx mark in its header); "
+                           "left alone: move it away, or set BRDFX_CACHE_DIR to another "
+                           "folder")
+        if not os.access(path, os.W_OK) or not os.stat(path).st_mode & stat.S_IWUSR:
+            raise Unusable(f"{path} is read-only; results are computed and not kept "
+                           "(make it writable, or set BRDFX_CACHE_DIR)")
+
+
+def _create(folder: str, path: str) -> None:
+    """A new cache file, made whole under another name and linked into place, so no
+    process ever sees a file without brdfx's mark; if another process linked its own
+    first, that one is used."""
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=FILE + ".new-", dir=folder)
+    os.close(fd)
+    try:
+        db = sqlite3.connect(tmp, isolation_level=None)
+        try:
+            db.execute(f"PRAGMA application_id={APPLICATION_ID}")
+            db.execute(f"PRAGMA user_version={SCHEMA}")
+            db.execute(_TABLE)
+            db.execute("PRAGMA journal_mode=WAL")
+        finally:
+            db.close()
+        try:
+            os.link(tmp, path)
+        except FileExistsError:
+            pass
+        except OSError:          # a file system without hard links: rename, unless taken
+            if not os.path.exists(path):
+                os.replace(tmp, path)
+    finally:
+        for suffix in ("", "-wal", "-shm"):
+            try:
+                os.remove(tmp + suffix)
+            except FileNotFoundError:
+                pass
+
+
+def _sentence(exc) -> str:
+    """What an SQLite or OS failure means for the cache, in one sentence."""
+    text = str(exc)
+    if isinstance(exc, Unusable):
+        return text
+    if "disk is full" in text or getattr(exc, "errno", None) == errno.ENOSPC:
+        return "the disk is full; results are computed and not kept"
+    if "readonly" in text or isinstance(exc, PermissionError):
+        return "it cannot be written; results are computed and not kept"
+    if isinstance(exc, sqlite3.DatabaseError):
+        return (f"it is damaged ({text}); results are computed and not kept "
+                "(`brdfx cache clear` removes it)")
+    return f"{text}; results are computed and not kept"
+
+
 class Store:
     """One cache folder. Every failure of the file turns the store off (said once)."""
 
@@ -126,6 +217,7 @@ class Store:
         self.enabled = enabled
         self.reuse_timings = reuse_timings
         self.stream = stream
+        self.quiet = False       # a forked child: its parent says what is wrong
         self.hits = self.misses = 0
         self.broken: str | None = None
         self._db = None
@@ -135,9 +227,10 @@ class Store:
     # --- failures
     def _off(self, exc) -> None:
         if self.broken is None:
-            self.broken = f"{type(exc).__name__}: {exc}"
-            print(f"brdfx: warning: result cache {self.path} not used ({exc}); "
-                  "running without it", file=self.stream or sys.stderr)
+            self.broken = _sentence(exc)
+            if not self.quiet:
+                print(f"brdfx: warning: result cache {self.path} not used: {self.broken}",
+                      file=self.stream or sys.stderr)
         self._close()
 
     def _close(self) -> None:
@@ -150,17 +243,22 @@ class Store:
 
     def _connect(self):
         if self._db is None:
-            os.makedirs(self.folder, exist_ok=True)
+            _state(self.folder, self.path)
+            if not os.path.exists(self.path):
+                _create(self.folder, self.path)
+                _state(self.folder, self.path)
             db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None,
                                  check_same_thread=False)
             try:
+                if db.execute("PRAGMA application_id").fetchone()[0] != APPLICATION_ID:
+                    raise Unusable(f"{self.path} is not a brdfx cache; left alone")
                 db.execute("PRAGMA journal_mode=WAL")
                 db.execute("PRAGMA synchronous=NORMAL")
                 if db.execute("PRAGMA user_version").fetchone()[0] != SCHEMA:
-                    # another schema (an older brdfx, or a new file): its entries mean
-                    # other things; start this schema's table afresh. Asked again
-                    # under the write lock: a second process that saw the new file too
-                    # must not drop the table the first has made and begun to fill
+                    # brdfx's own file of another schema (an older brdfx): its entries
+                    # mean other things; start this schema's table afresh. Asked again
+                    # under the write lock: a second process that saw it too must not
+                    # drop the table the first has made and begun to fill
                     db.execute("BEGIN IMMEDIATE")
                     if db.execute("PRAGMA user_version").fetchone()[0] != SCHEMA:
                         db.execute("DROP TABLE IF EXISTS results")
@@ -188,7 +286,7 @@ class Store:
                 try:
                     row = self._connect().execute(
                         "SELECT value FROM results WHERE key = ?", (k,)).fetchone()
-                except (sqlite3.Error, OSError) as exc:
+                except (sqlite3.Error, OSError, Unusable) as exc:
                     self._off(exc)
                     row = None
                 text = row[0] if row is not None and isinstance(row[0], str) else None
@@ -215,29 +313,38 @@ class Store:
                 self._connect().execute(
                     "INSERT OR REPLACE INTO results (key, kind, value) VALUES (?, ?, ?)",
                     (k, kind, text))
-            except (sqlite3.Error, OSError) as exc:
+            except (sqlite3.Error, OSError, Unusable) as exc:
                 self._off(exc)
 
     # --- brdfx cache info / clear
     def info(self) -> dict:
+        """Where, how big, how many entries of each kind; Unusable (its sentence) when
+        the file is not brdfx's, damaged or read-only."""
         out = {"path": self.path, "exists": os.path.exists(self.path), "entries": 0,
                "bytes": 0, "kinds": {}}
+        _state(self.folder, self.path)
         for suffix in ("", "-wal", "-shm"):
             try:
                 out["bytes"] += os.path.getsize(self.path + suffix)
             except OSError:     # no WAL or shared-memory file: nothing to add
                 pass
         if out["exists"]:
-            db = self._connect()
-            out["kinds"] = dict(db.execute(
-                "SELECT kind, count(*) FROM results GROUP BY kind ORDER BY kind"))
+            try:
+                db = self._connect()
+                out["kinds"] = dict(db.execute(
+                    "SELECT kind, count(*) FROM results GROUP BY kind ORDER BY kind"))
+            except (sqlite3.Error, OSError) as exc:
+                self._close()
+                raise Unusable(f"{self.path}: {_sentence(exc)}") from None
             out["entries"] = sum(out["kinds"].values())
         return out
 
     def clear(self) -> int | None:
-        """Remove every entry; returns how many there were (None: the file was not a
-        readable cache, and is removed)."""
+        """Remove every entry; returns how many there were (None: brdfx's file was
+        damaged and is removed). Unusable, touching nothing, for a file that is not
+        brdfx's or that cannot be written."""
         self._memory.clear()
+        _state(self.folder, self.path)
         if not os.path.exists(self.path):
             return 0
         try:
@@ -246,8 +353,11 @@ class Store:
             db.execute("DELETE FROM results")
             db.execute("VACUUM")
             return n
-        except sqlite3.DatabaseError:
-            self._close()       # corrupt: the file itself goes
+        except sqlite3.DatabaseError as exc:
+            self._close()
+            if "disk is full" in str(exc) or "readonly" in str(exc):
+                raise Unusable(f"{self.path}: {_sentence(exc)}") from None
+            # damaged, and brdfx's own (its header says so): the file itself goes
             for suffix in ("", "-wal", "-shm"):
                 if os.path.exists(self.path + suffix):
                     os.remove(self.path + suffix)
@@ -275,6 +385,7 @@ def _in_child() -> None:
         _INHERITED.append(_STORE._db)
         _STORE._db = None
         _STORE._lock = threading.Lock()
+        _STORE.quiet = True      # what is wrong with the cache is the parent's to say
 
 
 if hasattr(os, "register_at_fork"):

@@ -278,13 +278,18 @@ def test_cache_info_and_clear(tmp_path):
     assert "entries: 0" in brdfx("cache", "info", env=env).stdout
 
 
-def test_cache_info_on_a_broken_file_is_one_line(tmp_path):
-    (tmp_path / cache.FILE).write_bytes(b"garbage" * 1000)
+def test_cache_info_on_a_damaged_cache_is_one_line_and_clear_removes_it(tmp_path):
+    path = _filled(tmp_path)        # brdfx's own file, its header intact, the rest cut
+    with open(path, "r+b") as f:
+        f.truncate(4096)
+        f.seek(200)
+        f.write(b"garbage" * 500)
     r = brdfx("cache", "info", env={"BRDFX_CACHE_DIR": str(tmp_path)})
-    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
     assert r.stderr.startswith("brdfx: error: ") and "cache clear" in r.stderr
     r = brdfx("cache", "clear", env={"BRDFX_CACHE_DIR": str(tmp_path)})
-    assert r.returncode == 0 and not (tmp_path / cache.FILE).exists()
+    assert r.returncode == 0 and "damaged" in r.stdout, r.stderr
+    assert not (tmp_path / cache.FILE).exists()
 
 
 def test_no_cache_writes_no_cache(tmp_path):

@@ -202,7 +202,7 @@ def test_a_deep_sum_translates_once():
     _need_compiler()
     brdf = program.loads(deep_sum_file())
     text = cuda.translate(brdf, host=True)
-    assert text.count(" BRDF(vec3 L, vec3 V") == 1
+    assert text.count(" s_BRDF(vec3 s_L, vec3 s_V") == 1
     lib = host.build([text])
     L, V = samples(100)
     check(brdf, lambda d, p: host.call(lib, "brdfx_eval", d, p), L, V, {})

@@ -101,13 +101,14 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
 ::end shader
 """
     _, code = cuda.translate_parts(program.loads(text))
-    assert "float dot_1(float a)" in code and "dot_1(g)" in code   # not glsl::dot's name
-    assert "float k2_1 = k2 + 1.0f;" in code                       # GLSL's scope rule
-    assert "bool(L.x > 0.0f) != bool(V.x > 0.0f)" in code
-    assert "    float g = 1.0f;" in code                            # per-thread member
-    assert "glsl::swizzle_ref<2, 0>(v) = glsl::swizzle<0, 1>(V);" in code
-    assert "glsl::sq_(L.x)" in code                                 # pow(x, 2) = x * x
-    assert "__constant__ float k;" in code
+    # every user name has the prefix: no header's name (glsl::dot here) can clash
+    assert "float s_dot(float s_a)" in code and "s_dot(s_g)" in code
+    assert "float s_k2_1 = s_k2 + 1.0f;" in code                   # GLSL's scope rule
+    assert "bool(s_L.x > 0.0f) != bool(s_V.x > 0.0f)" in code
+    assert "    float s_g = 1.0f;" in code                          # per-thread member
+    assert "glsl::swizzle_ref<2, 0>(s_v) = glsl::swizzle<0, 1>(s_V);" in code
+    assert "glsl::sq_(s_L.x)" in code                               # pow(x, 2) = x * x
+    assert "__constant__ float s_k;" in code
 
 
 # ------------------------------------------------------------------ NVIDIA counts

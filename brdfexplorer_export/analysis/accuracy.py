@@ -132,9 +132,13 @@ class GLLobe:
 
     @functools.cached_property
     def identity(self) -> tuple:
-        """What its results depend on besides the GLSL: Mesa's renderer and version."""
+        """What its results depend on besides the GLSL: Mesa's renderer and version,
+        its driver's files and the variables that steer it."""
+        from ..backends import identity
         info = self.ctx.info
-        return ("gl", info.get("GL_RENDERER"), info.get("GL_VERSION"))
+        return ("gl", info.get("GL_RENDERER"), info.get("GL_VERSION"),
+                identity.loaded(("libgallium", "_dri.so", "libLLVM")),
+                identity.environment(identity.GL_PREFIXES))
 
     @staticmethod
     def runs(variant: Variant) -> tuple:

@@ -154,6 +154,11 @@ def _runs(evaluate, plan):
 OTHERS = ("gl", "cuda-host", "browser")   # the backends besides the evaluator
 
 
+class Failure(str):
+    """Why a backend that is installed gave no values (it refused the file, or its
+    code crashed): a failed check, where a missing backend is only skipped."""
+
+
 def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
     """[(name, outputs per run or None, why skipped)] for the compared backends."""
     rows = [("evaluator float32", f32, None),
@@ -175,7 +180,7 @@ def _gl_runs(bf, plan):
     except BackendUnavailable as exc:
         return None, str(exc)
     except BrdfxError as exc:   # Mesa refuses the file: a result of its own
-        return None, f"does not compile: {exc}"
+        return None, Failure(f"does not compile: {exc}")
     return _runs(lambda L, V, s: gl.evaluate(L, V, params=s), plan), None
 
 
@@ -187,12 +192,17 @@ def _host_runs(brdf, plan):
         return None, "no C++ compiler (install clang or g++, or set BRDFX_CXX)"
     try:
         lib = host.build([emit.translate(brdf, "cuda", host=True)])
-    except BrdfxError as exc:   # not translatable, or the compiler refuses it
-        return None, f"does not build: {exc}"
+    except host.CompileError as exc:   # the compiler refuses the translation
+        return None, Failure(f"does not build: {exc.message}")
+    except BrdfxError as exc:   # not translatable, or no folder of one's own for it
+        return None, Failure(f"not built: {exc}")
     dirs = host.directions(plan.L, plan.V)
-    return [host.call(lib, "brdfx_eval", dirs,
-                      host.parameter_values(brdf.parameters, s)).astype(np.float64)
-            for _, s in plan.settings], None
+    try:
+        return [host.call(lib, "brdfx_eval", dirs,
+                          host.parameter_values(brdf.parameters, s)).astype(np.float64)
+                for _, s in plan.settings], None
+    except host.Crashed as exc:
+        return None, Failure(exc.message)
 
 
 def _browser_runs(brdf, plan):
@@ -202,7 +212,7 @@ def _browser_runs(brdf, plan):
     except BackendUnavailable as exc:
         return None, str(exc)
     except BrdfxError as exc:   # WebGL2 refuses the translation
-        return None, f"does not compile: {exc}"
+        return None, Failure(f"does not compile: {exc}")
     return [r.astype(np.float64) for r in runs], None
 
 
@@ -254,13 +264,18 @@ def run_portability(path, quick: bool = False, others=OTHERS) -> dict:
                          for name, o in outs.items()}
     rows = _compare(backends, findings, sites, undefined, plan)
     reach = sum(1 for f in findings if f["reaches_output"])
+    failed = [r["backend"] for r in rows if "failed" in r]
     verdict = ("portable" if not findings else
                f"undefined at {len(findings)} place{'s' * (len(findings) != 1)} "
                f"({reach} reach{'es' * (reach == 1)} the output)")
+    if failed:   # a backend that refused or crashed: no verdict of portability
+        verdict = (f"not judged portable: {', '.join(failed)} failed" if not findings
+                   else f"{verdict}; {', '.join(failed)} failed")
     return {"file": path, "check": "portability", "plan": plan.describe(),
             "samples": plan.samples, "settings": [label for label, _ in plan.settings],
             "findings": findings, "backends": rows, "verdict": verdict,
-            "portable": not findings, "reaching": reach,
+            "portable": not findings and not failed, "failed_backends": failed,
+            "reaching": reach,
             "_hits": [(f["where"], s.hits) for f, s in zip(findings, sites)],
             "_plan": plan}
 
@@ -328,7 +343,8 @@ def _compare(backends, findings, sites, undefined, plan):
     rows = []
     for name, out, why in backends:
         if out is None:
-            rows.append({"backend": name, "skipped": why})
+            rows.append({"backend": name, ("failed" if isinstance(why, Failure)
+                                           else "skipped"): str(why)})
             continue
         worst, at = 0.0, None
         inside = outside = nonfinite = 0
@@ -387,8 +403,9 @@ def format_report(report: dict) -> str:
     lines.append(f"  {'backend':<20} {'max err outside':>15} {'x noise':>9} "
                  f"{'non-finite':>10} {'disagree: undefined':>19} {'unexplained':>11}")
     for r in report["backends"]:
-        if "skipped" in r:
-            lines.append(f"  {r['backend']:<20} skipped: {r['skipped']}")
+        if "skipped" in r or "failed" in r:
+            what = "skipped" if "skipped" in r else "FAILED"
+            lines.append(f"  {r['backend']:<20} {what}: {one_line(r.get('skipped') or r['failed'])}")
             continue
         x = r["times_noise_floor"]
         lines.append(f"  {r['backend']:<20} {r['max_error_outside_undefined']:>15.3g} "
@@ -404,6 +421,12 @@ def format_report(report: dict) -> str:
                  f"{tol:.3g})")
     lines.append(report["verdict"])
     return "\n".join(lines)
+
+
+def one_line(text: str, width: int = 160) -> str:
+    """A backend's message on one line of the table, cut at width characters."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= width else text[:width - 3] + "..."
 
 
 def _short(where: str) -> str:

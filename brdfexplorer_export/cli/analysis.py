@@ -130,7 +130,8 @@ def _run_portability(args) -> int:
         write_json(portability.public(report), args.json, args.force)
     else:
         print(portability.format_report(report))
-    return 1 if args.strict and report["reaching"] else 0
+    # a backend that refused or crashed is a failed check, whatever --strict says
+    return 1 if report["failed_backends"] or (args.strict and report["reaching"]) else 0
 
 
 def _checks(text: str) -> str:

@@ -26,13 +26,14 @@ def run_cache(args) -> int:
     try:
         if args.action == "clear":
             n = store.clear()
-            print(f"cache {store.path}: " + ("not a readable cache; removed" if n is None
+            print(f"cache {store.path}: " + ("damaged; the file is removed" if n is None
                                              else f"{n} entries removed"))
             return 0
         info = store.info()
+    except cache.Unusable as exc:
+        raise BrdfxError(f"cache {args.action}: {exc}") from None
     except (sqlite3.Error, OSError) as exc:
-        raise BrdfxError(f"cannot read the cache ({exc}); `brdfx cache clear` removes "
-                         "it", store.path) from None
+        raise BrdfxError(f"cache {args.action}: {exc}", store.path) from None
     if args.json:
         write_json(info, args.json)
         return 0

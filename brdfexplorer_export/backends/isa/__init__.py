@@ -161,8 +161,9 @@ def _amd_glsl(j: Job) -> str:
 
 
 def _compiled(target: str, version: str, texts, compile_all) -> dict:
-    """{text: compiler result} for the distinct texts: from the result cache, the rest
-    by compile_all(texts) -> results (in order), which are then cached."""
+    """{text: compiler result} for the distinct texts: from the result cache (keyed by
+    the compilers' identity: version, files, environment), the rest by
+    compile_all(texts) -> results (in order), which are then cached."""
     store = cache.store()
     got, todo = {}, []
     for t in dict.fromkeys(texts):
@@ -218,7 +219,7 @@ def _amd(jobs, target) -> list[IsaReport]:
     harness = {m: amd.lobe_glsl(*_IDENTITY, m) for m in sorted({j.n_mode for j in jobs
                                                                  if j.lobe})}
     version = amd.compiler_version()
-    compiled = _compiled(target, version, texts + list(harness.values()),
+    compiled = _compiled(target, amd.compiler_identity(), texts + list(harness.values()),
                          _amd_compile_all(texts, jobs, target))
     model = cost.MODELS[target]
     out = []
@@ -305,7 +306,8 @@ def _nvidia_all(jobs, target) -> list[IsaReport]:
             raise BrdfxError(f"nvdisasm failed for {target}: {str(exc).strip()[:2000]}") \
                 from None
         return [(functions, regs) for functions, (_, regs) in zip(listings, built)]
-    got = _compiled(target, version, [src for src, _ in sources], compile_all)
+    got = _compiled(target, nvidia.compiler_identity(), [src for src, _ in sources],
+                    compile_all)
     return [_nvidia_report(j, target, got[src], fn, version)
             for (src, fn), j in zip(sources, jobs)]
 

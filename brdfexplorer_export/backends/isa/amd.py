@@ -17,6 +17,8 @@ import subprocess
 import sys
 import tempfile
 
+from .. import identity
+
 # the project's target names -> Mesa 22.3's RADV_FORCE_FAMILY names
 FAMILIES = {"gfx1100": "gfx1100", "gfx1030": "navi21", "gfx1010": "navi10", "gfx900": "vega10"}
 TARGETS = tuple(FAMILIES)
@@ -133,18 +135,45 @@ def compile_many(spirvs: list[bytes], target: str) -> list[dict]:
     return results
 
 
-@functools.cache
+# set by radv_environment itself: the user's values of these change nothing
+_OWN_VARIABLES = ("VK_ICD_FILENAMES", "RADV_FORCE_FAMILY", "MESA_SHADER_CACHE_DISABLE")
+
+
 def compiler_version() -> str:
+    """The compilers' versions, as reports name them."""
+    return _versions(os.environ.get("BRDFX_RADV_ICD", ICD))
+
+
+def compiler_identity() -> str:
+    """What RADV's output depends on besides the shader (the result cache's key): the
+    versions, the files of glslang, the ICD and its driver (SHA-256), and the
+    variables that steer Mesa."""
+    icd = os.environ.get("BRDFX_RADV_ICD", ICD)
+    env = identity.environment(identity.MESA_PREFIXES, _OWN_VARIABLES)
+    files = identity.files(shutil.which("glslangValidator"), icd, _driver(icd))
+    return f"{compiler_version()} {files}" + (f" env {env}" if env else "")
+
+
+@functools.cache
+def _versions(icd: str) -> str:
     out = subprocess.run(["glslangValidator", "--version"], capture_output=True, text=True)
     glslang = out.stdout.splitlines()[0].split(":", 1)[-1].strip() if out.stdout else "?"
-    return f"glslang {glslang} + Mesa RADV/ACO {_mesa_version()} (null device)"
+    return f"glslang {glslang} + Mesa RADV/ACO {_mesa_version(icd)} (null device)"
 
 
-def _mesa_version() -> str:
+def _driver(icd: str) -> str | None:
+    """The driver library the ICD file names (None: unreadable)."""
     try:
-        with open(os.environ.get("BRDFX_RADV_ICD", ICD)) as f:
+        with open(icd) as f:
             path = json.load(f)["ICD"]["library_path"]
-    except (OSError, KeyError, ValueError):
+    except (OSError, KeyError, ValueError, TypeError):
+        return None
+    return path if os.path.isabs(path) else os.path.join(os.path.dirname(icd), path)
+
+
+def _mesa_version(icd: str) -> str:
+    path = _driver(icd)
+    if path is None:
         return "?"
     r = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "mesa-vulkan-drivers"],
                        capture_output=True, text=True) if shutil.which("dpkg-query") else None

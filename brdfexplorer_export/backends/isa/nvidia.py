@@ -17,6 +17,8 @@ import struct
 import subprocess
 import tempfile
 
+from .. import identity
+
 TARGETS = ("sm_75", "sm_86", "sm_89", "sm_90")
 
 
@@ -77,6 +79,16 @@ def compiler_version() -> str:
     ptxas = re.search(r"V(\d+\.\d+\.\d+)", out.stdout)
     return (f"NVRTC {major.value}.{minor.value} --use_fast_math, ptxas "
             f"{ptxas.group(1) if ptxas else '?'} -O3")
+
+
+def compiler_identity() -> str:
+    """What the SASS depends on besides the source (the result cache's key): the
+    versions, the files of NVRTC, ptxas and nvdisasm (SHA-256), and the variables
+    those tools read."""
+    t = tools()
+    env = identity.environment(identity.NVIDIA_PREFIXES)
+    return (f"{compiler_version()} {identity.files(t['nvrtc'], t['ptxas'], t['nvdisasm'])}"
+            + (f" env {env}" if env else ""))
 
 
 class CompileError(Exception):

@@ -24,8 +24,8 @@ The printed code means what the GLSL means, as the evaluator runs it (glsl/compi
 - int `/`, `%` and shifts give the evaluator's results where C++'s are undefined:
   x / 0 = 0, `%` is the remainder of the unsigned bit patterns (Mesa's: -7 % 3 = 0,
   x % 0 = -1), shift counts are taken mod 32;
-- identifiers that are C++ or CUDA keywords, names of the header or of this module
-  (`state`, `float4`, ...) are renamed.
+- every identifier of the snippet is printed with the prefix `s_` (`n` is `s_n`,
+  `BRDF` is `s_BRDF`): no header's macro or name starts with it.
 With host=True (translate(brdf, host=True)) the code is plain C++17 and every loop
 counts its iterations per sample: past LOOP_CAP in all, loops break and brdfx_eval
 gives NaN for that sample (the evaluator refuses such a file; a CPU must not hang).
@@ -44,6 +44,7 @@ from .base import (P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run, lvalue_ro
 from .cuda_header import ELEM, HEADER_NAMES, INT_HELPERS, header, mat, vec
 
 NAMESPACE = "brdfx_shader"
+PREFIX = "s_"   # of every user identifier in the C++ (CudaPrinter.global_name)
 
 CXX_KEYWORDS = frozenset("""alignas alignof and and_eq asm auto bitand bitor bool break case
 catch char char8_t char16_t char32_t class compl concept const consteval constexpr constinit
@@ -137,6 +138,19 @@ class CudaPrinter(Printer):
         self._rw_memo = {}
         self._ntemps = 0
         self._temps = []                   # keeps temporaries and clones alive
+
+    # ------------------------------------------------------------ names
+    # Every identifier of the snippet gets PREFIX: no macro or name of a C++, CUDA or
+    # C library header starts with it, so no header can turn a user's name into
+    # something else (glibc's M_PI, CUDA's __restrict__ ...), whatever it defines.
+    def global_name(self, sym) -> str:
+        return self._fresh(PREFIX + sym.name, self.taken)
+
+    def new_function_name(self, name: str) -> str:
+        return self._fresh(PREFIX + name, self.taken)
+
+    def _declare_local(self, sym):
+        self.names[id(sym)] = self._fresh(PREFIX + sym.name, self._local_taken)
 
     def loop_guard(self):
         if self.loop_cap is None:
@@ -293,7 +307,15 @@ class CudaPrinter(Printer):
 
     def x_Index(self, e):
         if not isinstance(e.base, ast.Field):
-            return super().x_Index(e)
+            t = e.base.type
+            if self.loop_cap is None or e.index.const:
+                return super().x_Index(e)
+            # host code: an index out of range reads the nearest element and writes
+            # nowhere, as the evaluator does (robust access allows both), never memory
+            # past the array
+            size = t.array if t.array is not None else t.shape[0]
+            return (f"glsl::at_<{size}>({self.expr(e.base, P_ASSIGN)}, "
+                    f"{self.expr(e.index, P_ASSIGN)})"), P_POSTFIX
         # v.yz[i]: a component of v itself (a write must not land on a copy)
         root, lanes = _lanes(e.base)
         base = self.expr(root, P_POSTFIX - 0.1)

@@ -82,7 +82,10 @@ GD int &idiv_eq_(int &a, int b) { return a = idiv_(a, b); }
 GD int &imod_eq_(int &a, int b) { return a = imod_(a, b); }
 GD int &shl_eq_(int &a, int b) { return a = shl_(a, b); }
 GD int &shr_eq_(int &a, int b) { return a = shr_(a, b); }
-template <int... I> GD int lane_(int i) { constexpr int m[] = {I...}; return m[i]; }
+template <int... I> GD int lane_(int i) {
+    constexpr int m[] = {I...}, last = sizeof...(I) - 1;
+    return m[i < 0 ? 0 : i > last ? last : i];   // out of range: the nearest lane
+}
 GD float smoothstep_(float e0, float e1, float x) {
     float t = fminf(fmaxf((x - e0) / (e1 - e0), 0.0f), 1.0f);
     return t * t * (3.0f - 2.0f * t);
@@ -433,6 +436,22 @@ HOST_PRELUDE = r"""// host C++17 build: no CUDA header needed
 static inline float __int_as_float(int i) { float f; std::memcpy(&f, &i, 4); return f; }
 static inline int __float_as_int(float f) { int i; std::memcpy(&i, &f, 4); return i; }
 static inline float rsqrtf(float x) { return 1.0f / std::sqrt(x); }
+#include <type_traits>
+namespace glsl {
+// a[i] with i maybe out of [0, N): the element, or (out of range) a scratch copy of
+// the nearest one, so a read gets the evaluator's clamped value and a write is lost
+template <int N, class A> decltype(auto) at_(A &&a, int i) {
+    using R = decltype(a[0]);
+    if constexpr (std::is_reference_v<R>) {
+        if (unsigned(i) < unsigned(N)) return static_cast<R>(a[i]);
+        static std::remove_const_t<std::remove_reference_t<R>> scratch;
+        scratch = a[i < 0 ? 0 : N - 1];
+        return static_cast<R>(scratch);
+    } else {
+        return a[i < 0 ? 0 : i >= N ? N - 1 : i];
+    }
+}
+}  // namespace glsl
 """
 
 
@@ -454,7 +473,7 @@ def header(host: bool = False) -> str:
 HEADER_NAMES = frozenset(
     ["glsl", "arr", "traits", "vec_of", "make", "swizzle", "swizzle_ref", "not_",
      "smoothstep_", "sq_", "put_", "one_", "swizzle_ref_", "GD", "idiv_", "imod_",
-     "shl_", "shr_", "idiv_eq_", "imod_eq_", "shl_eq_", "shr_eq_", "lane_", "std",
+     "shl_", "shr_", "idiv_eq_", "imod_eq_", "shl_eq_", "shr_eq_", "lane_", "at_", "std",
      "rsqrtf"]
     + [vec(b, n) for b in ELEM for n in (2, 3, 4)]
     + [mat(c, r) for c in (2, 3, 4) for r in (2, 3, 4)])
