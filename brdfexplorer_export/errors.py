@@ -28,9 +28,20 @@ class BrdfxError(Exception):
     def __str__(self) -> str:
         if self.file is None and self.line is None:
             return self.message   # an option or a call, not a place in a file
-        where = [self.file or "<input>"]
+        where = ["<input>" if self.file is None else one_line_name(self.file)]
         if self.line is not None:
             where.append(str(self.line))
             if self.column is not None:
                 where.append(str(self.column))
         return ":".join(where) + ": " + self.message
+
+
+def one_line_name(name) -> str:
+    """A file name as one line of a message or a comment: control characters (a
+    newline in a name) escaped, and the empty name as ''."""
+    name = str(name)
+    if name == "":
+        return "''"
+    if any(ch < " " or ch == "\x7f" for ch in name):
+        return name.encode("unicode_escape").decode("ascii")
+    return name

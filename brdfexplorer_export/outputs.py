@@ -327,6 +327,8 @@ class Plan:
 
     def folder(self, path) -> str:
         path = os.fspath(path)
+        if path == "":
+            raise BrdfxError("the output folder's name is empty (-o '' names no folder)")
         missing = []
         probe = os.path.abspath(path)
         while not os.path.exists(probe):

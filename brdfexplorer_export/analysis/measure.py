@@ -29,7 +29,7 @@ from ..lobes import closed_forms
 from .. import lobes
 from . import references
 from ..backends import open_brdf, open_program
-from ..brdf.file import load_file, loads_file
+from ..brdf.file import load_file, loads_file, read_bytes
 from ..errors import BrdfxError
 
 EPI_POINTS = 2049
@@ -60,8 +60,8 @@ class Source:
             return "rendered by the exporter"
         h = hashlib.sha256()
         for name in sorted(f for f in os.listdir(self.folder) if f.endswith(".brdf")):
-            with open(os.path.join(self.folder, name), "rb") as f:
-                h.update(name.encode() + b"\0" + f.read() + b"\0")
+            h.update(name.encode() + b"\0" + read_bytes(os.path.join(self.folder, name))
+                     + b"\0")
         return h.hexdigest()
 
     def describe(self) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import stat
 import warnings
 from dataclasses import dataclass, field
 
@@ -21,6 +22,10 @@ from ..errors import BrdfxError
 # is refused by the GLSL tokenizer (glsl/tokens.py), which keeps every load or refusal
 # within a stated time; export refuses up front a table that would exceed it.
 MAX_TOKENS = 400000
+# Bytes of any file brdfx reads as input: checked before reading (a regular file's
+# size), or read up to it and refused (a FIFO, /dev/zero); 16 MiB is 16x the largest
+# table the exporter writes within MAX_TOKENS.
+MAX_BYTES = 16 << 20
 
 # Names BRDF Explorer's shader templates already declare (uniforms, inputs/outputs,
 # globals and functions, read from its src/shaderTemplates): a parameter with one of
@@ -129,6 +134,8 @@ def _float_token(tok: str, what: str, path, line_no: int, col: int) -> float:
     value = float(tok)
     if not math.isfinite(value):
         raise BrdfxError(f"{what}: {tok!r} is not finite", path, line_no, col)
+    if abs(value) > 3.4028234663852886e38:    # BRDF Explorer's float slider holds inf
+        raise BrdfxError(f"{what}: {tok!r} does not fit in a float32", path, line_no, col)
     return value
 
 
@@ -257,16 +264,38 @@ def loads_file(text: str, path: str | None = None) -> BrdfFile:
     return out
 
 
-def load_file(path) -> BrdfFile:
+def read_bytes(path, limit: int = MAX_BYTES) -> bytes:
+    """A file's bytes, at most limit: a larger regular file is refused before it is
+    read, anything else (a FIFO, a device) when its limit + 1st byte arrives."""
     path = os.fspath(path)
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except UnicodeDecodeError as exc:
-        raise BrdfxError(f"not a UTF-8 text file ({exc.reason})", path) from None
+        with open(path, "rb") as fh:
+            st = os.fstat(fh.fileno())
+            if stat.S_ISDIR(st.st_mode):
+                raise BrdfxError("is a folder, not a file", path)
+            if stat.S_ISREG(st.st_mode) and st.st_size > limit:
+                raise BrdfxError(f"is {st.st_size / 2 ** 20:.1f} MiB; brdfx reads input "
+                                 f"files of at most {limit / 2 ** 20:g} MiB", path)
+            data = fh.read(limit + 1)
+    except IsADirectoryError:
+        raise BrdfxError("is a folder, not a file", path) from None
     except OSError as exc:
         raise BrdfxError(f"cannot read: {exc.strerror}", path) from None
-    return loads_file(text, path)
+    if len(data) > limit:
+        raise BrdfxError(f"gives more than {limit / 2 ** 20:g} MiB, the most brdfx reads "
+                         "of an input file", path)
+    return data
+
+
+def load_file(path) -> BrdfFile:
+    path = os.fspath(path)
+    data = read_bytes(path)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise BrdfxError(f"not a UTF-8 text file ({exc.reason})", path) from None
+    # universal newlines, as text-mode reading gives them
+    return loads_file(text.replace("\r\n", "\n").replace("\r", "\n"), path)
 
 
 # ---------------------------------------------------------------- writing

@@ -18,6 +18,9 @@ _TRUE = {"1", "true", "on", "yes"}
 _FALSE = {"0", "false", "off", "no"}
 
 
+FLOAT32_MAX = 3.4028234663852886e38   # the largest finite float32
+
+
 class SettingWarning(UserWarning):
     """A setting that is evaluated as given though BRDF Explorer would not show it."""
 
@@ -41,6 +44,9 @@ def convert(param, text: str, where: str | None = None):
         raise BrdfxError(f"{label}: not a number", where) from None
     if not all(math.isfinite(v) for v in values):
         raise BrdfxError(f"{label}: not finite", where)
+    if not all(abs(v) <= FLOAT32_MAX for v in values):   # a GPU would run inf
+        raise BrdfxError(f"{label}: outside float32's range (|x| <= {FLOAT32_MAX:.6g})",
+                         where)
     return tuple(values) if param.kind == "color" else values[0]
 
 

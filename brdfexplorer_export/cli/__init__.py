@@ -11,6 +11,7 @@ any step runs. Only argparse and printing live in cli/; nothing outside it impor
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import sys
 import warnings
@@ -63,6 +64,13 @@ CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line and exit status 2, like every input error
         self.exit(2, f"brdfx: error: {message}\n")
+
+    def _print_message(self, message, file=None):
+        # argparse drops a failed write; --help that never reached stdout must fail
+        if message and file is sys.stdout:
+            file.write(message)
+        else:
+            super()._print_message(message, file)
 
 
 def _command_of(argv) -> str | None:
@@ -134,14 +142,60 @@ def run_demo(args) -> int:
     return 0
 
 
+def _on_stdout(exc) -> bool:
+    """Whether an OSError came from writing standard output (not a file brdfx opened:
+    those say their path in a BrdfxError)."""
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        return True
+    return getattr(exc, "filename", None) is None
+
+
 def _say_warning(message, category, filename, lineno, file=None, line=None):
     print(f"brdfx: warning: {message}", file=sys.stderr)
 
 
 def main(argv=None) -> int:
     from .process import guarded
+    if sys.stdout is None:          # started with standard output closed (`>&-`)
+        sys.stdout = _Closed()
     with guarded():    # signal handlers, matplotlib's config folder
-        return _main(argv)
+        status = _main(argv)
+    # what is still buffered goes out now: a full or closed stdout is a failed
+    # command (one line, as coreutils say it), not a traceback at exit
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError) as exc:
+        return _stdout_failed(exc)
+    return status
+
+
+class _Closed:
+    """sys.stdout when file descriptor 1 is closed: every write fails as write(2) would."""
+    def write(self, text):
+        raise OSError(9, "Bad file descriptor")
+
+    def flush(self):
+        pass
+
+    @property
+    def buffer(self):
+        return self
+
+    def isatty(self):
+        return False
+
+
+def _stdout_failed(exc) -> int:
+    import os
+    why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+    print(f"brdfx: error: cannot write to standard output: {why}", file=sys.stderr)
+    try:     # nothing more to say there: no second error when Python exits
+        sys.stdout = open(os.devnull, "w")
+    except OSError:
+        sys.stdout = None
+    return 2
 
 
 def _main(argv) -> int:
@@ -158,6 +212,8 @@ def _main(argv) -> int:
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:       # --help (0) or a usage error (2, one line)
+            if exc.code in (0, None):   # help printed: did it reach stdout?
+                sys.stdout.flush()
             return int(exc.code or 0)
         from .. import outputs
         from ..glsl import work
@@ -183,8 +239,17 @@ def _main(argv) -> int:
         print("brdfx: error: out of memory (fewer samples, a smaller --size?)",
               file=sys.stderr)
         return 2
-    except BrokenPipeError:
+    except BrokenPipeError:         # the reader left (`| head`): not an error
+        import os
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            sys.stdout = None
         return 0
+    except OSError as exc:
+        if exc.errno in (errno.ENOSPC, errno.EBADF, errno.EIO) and _on_stdout(exc):
+            return _stdout_failed(exc)
+        raise
 
 
 if __name__ == "__main__":

@@ -11,8 +11,8 @@ from ..errors import BrdfxError
 from ..views import plots
 from ..views import figures
 from ..views import portability as portability_figure
-from .common import (add_backend, add_force, add_json, add_param, param_assignments,
-                     write_json)
+from .common import (SEED, add_backend, add_force, add_json, add_param,
+                     param_assignments, write_json)
 
 
 def add_commands(sub) -> None:
@@ -58,7 +58,8 @@ def add_commands(sub) -> None:
                    f"{', '.join(checks.CHECKS)})")
     p.add_argument("--skip", action="append", default=[], metavar="CHECK",
                    type=_checks, help="leave out these checks (repeatable or a,b)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random settings")
+    p.add_argument("--seed", type=SEED, default=0,
+                   help=f"seed of the random settings, in {SEED.range}")
     p.add_argument("--portability", action="store_true",
                    help="instead: undefined behaviour (line, operation, first input, "
                    "whether it reaches the output) and every backend side by side; "

@@ -7,8 +7,8 @@ import sys
 from .. import outputs
 from ..bench import targets
 from ..errors import BrdfxError
-from .common import (Progress, add_force, add_json, add_select_options, add_targets,
-                     select_request, write_json)
+from .common import (REPEATS, Progress, add_force, add_json, add_select_options,
+                     add_targets, select_request, write_json)
 
 
 def add_commands(sub) -> None:
@@ -29,7 +29,8 @@ def add_commands(sub) -> None:
     p.add_argument("-o", "--output", default=os.path.join("brdfx-out", "bench"),
                    help="output folder (default: brdfx-out/bench)")
     add_force(p)
-    p.add_argument("--repeats", type=int, help="timing rounds (default 5 quick, 9 full)")
+    p.add_argument("--repeats", type=REPEATS,
+                   help=f"timing rounds, in {REPEATS.range} (default 5 quick, 9 full)")
     p.set_defaults(func=run_bench)
 
     s = sub.add_parser("select", help="the cheapest method (by measured cost) within a "

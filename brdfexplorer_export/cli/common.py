@@ -24,9 +24,51 @@ from ..glsl.compile import MAX_WORK
 def add_backend(p) -> None:
     p.add_argument("--backend", choices=BACKENDS, default="numpy",
                    help=f"evaluator: {BACKEND_HELP}")
-    p.add_argument("--max-work", type=positive_int, default=None, metavar="N",
-                   help="work budget: operations one sample may run (default "
-                   f"{MAX_WORK}; gl: estimated before compiling)")
+    p.add_argument("--max-work", type=WORK, default=None, metavar="N",
+                   help=f"work budget: operations one sample may run, in {WORK.range} "
+                   f"(default {MAX_WORK}; gl: estimated before compiling)")
+
+
+# The exponents a command takes: the paper's domain starts at 1; past 10^5 (the
+# stability matrix's largest n) the closed forms' coefficients exceed what float32
+# can carry.
+N_LIMITS = (1.0, 1e5)
+
+
+def number(lo: float, hi: float, *, integer: bool = False, lo_open: bool = False):
+    """argparse type: a finite number in [lo, hi] ((lo, hi] with lo_open), a whole
+    one with integer; one line naming the range otherwise. Its `range` attribute is
+    what --help says."""
+    def parse(text: str):
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not math.isfinite(x):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+        if integer and x != int(x):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
+        if x < lo or x > hi or (lo_open and x == lo):
+            raise argparse.ArgumentTypeError(f"{text!r} is outside {parse.range}")
+        return int(x) if integer else x
+    parse.range = f"{'(' if lo_open else '['}{lo:g}, {hi:g}]"
+    parse.__name__ = "number"
+    return parse
+
+
+exponent = number(*N_LIMITS)
+tolerance = number(0.0, 10.0, lo_open=True)   # absolute (of a peak of 1) or relative
+JOBS = number(1, 256, integer=True)
+WORK = number(1, 1e12, integer=True)
+angle = number(-360.0, 360.0)                  # degrees
+EXPOSURE = number(-64.0, 64.0)                 # stops
+GAMMA = number(0.1, 10.0)
+SCALE = number(0.0, 1e30, lo_open=True)        # a plot's scale, a display factor
+SIZE = number(16, 4096, integer=True)          # pixels per side
+REPEATS = number(1, 1000, integer=True)
+PAGE_MB = number(0.0, 4096.0, lo_open=True)
+SEED = number(0, 2 ** 32 - 1, integer=True)
+SAMPLES = number(1, 10 ** 8, integer=True)     # directions one evaluation may take
 
 
 def positive_int(text: str) -> int:
@@ -103,11 +145,12 @@ def add_select_options(p, *, n_range: bool = True) -> None:
     """The options of a selection request (select, export --auto)."""
     from ..bench import choose
     if n_range:
-        p.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
-                       default=None, help="the n the scene uses (default 1 256)")
-    p.add_argument("--tolerance", type=float, default=None,
-                   help=f"largest acceptable error (default 0.5/255 = "
-                   f"{choose.DEFAULT_TOLERANCE:.5f} absolute)")
+        p.add_argument("--n-range", nargs=2, type=exponent, metavar=("LO", "HI"),
+                       default=None, help=f"the n the scene uses, in {exponent.range} "
+                       "(default 1 256)")
+    p.add_argument("--tolerance", type=tolerance, default=None,
+                   help=f"largest acceptable error, in {tolerance.range} (default 0.5/255 "
+                   f"= {choose.DEFAULT_TOLERANCE:.5f} absolute)")
     p.add_argument("--relative", action="store_true",
                    help="the tolerance is a relative error (|f - cos^n| / cos^n)")
     p.add_argument("--zone", choices=choose.ZONES, default=None,
@@ -209,8 +252,8 @@ def add_cache(p) -> None:
     g.add_argument("--reuse-timings", action="store_true",
                    help="reuse llvmpipe/GPU timings of earlier runs from the cache "
                    "(by default only counts, errors and fits are reused)")
-    g.add_argument("--jobs", type=positive_int, default=None, metavar="N",
-                   help="compilers run at once (default: the CPU count)")
+    g.add_argument("--jobs", type=JOBS, default=None, metavar="N",
+                   help=f"compilers run at once, in {JOBS.range} (default: the CPU count)")
 
 
 def apply_cache(args) -> None:

@@ -11,8 +11,8 @@ from ..brdf import frame
 from ..brdf import params as P
 from ..errors import BrdfxError
 from ..views import geometry
-from .common import (add_backend, add_force, add_json, add_param, check_precision, finite,
-                     param_assignments, positive_int)
+from .common import (SAMPLES, add_backend, add_force, add_json, add_param, angle,
+                     check_precision, param_assignments)
 
 
 def add_commands(sub) -> None:
@@ -24,16 +24,16 @@ def add_commands(sub) -> None:
                        "plot does (361 samples); 'hemisphere:N' takes N directions V "
                        "on a Fibonacci spiral over the upper hemisphere.")
     p.add_argument("file", metavar="FILE", help="an analytic .brdf file")
-    p.add_argument("--theta-in", type=finite, default=45.0, metavar="DEG",
-                   help="incident polar angle in degrees (default 45)")
-    p.add_argument("--phi-in", type=finite, default=45.0, metavar="DEG",
-                   help="incident azimuth in degrees (default 45)")
+    p.add_argument("--theta-in", type=angle, default=45.0, metavar="DEG",
+                   help=f"incident polar angle in degrees, in {angle.range} (default 45)")
+    p.add_argument("--phi-in", type=angle, default=45.0, metavar="DEG",
+                   help=f"incident azimuth in degrees, in {angle.range} (default 45)")
     add_param(p, "set a parameter")
     p.add_argument("--samples", default="plane", metavar="plane|hemisphere:N",
-                   help="which V directions (default plane)")
-    p.add_argument("--max-samples", type=positive_int, default=MAX_SAMPLES, metavar="N",
-                   help=f"refuse hemisphere:N above N (default {MAX_SAMPLES}: about "
-                   "1 GB of memory and 165 MB of JSON)")
+                   help="which V directions (default plane; N in [1, --max-samples])")
+    p.add_argument("--max-samples", type=SAMPLES, default=MAX_SAMPLES, metavar="N",
+                   help=f"refuse hemisphere:N above N, in {SAMPLES.range} (default "
+                   f"{MAX_SAMPLES}: about 1 GB of memory and 165 MB of JSON)")
     fmt = p.add_mutually_exclusive_group()
     add_json(fmt, "the samples")
     fmt.add_argument("--csv", action="store_true", help="write CSV (the default is a "
@@ -61,7 +61,8 @@ def sample_directions(spec, theta_in, phi_in, max_samples=MAX_SAMPLES):
             "angle_deg": np.degrees(geometry.polar_angles())}
     kind, _, count = spec.partition(":")
     try:
-        n = int(count)
+        x = float(count)          # 1e7 is a count too
+        n = int(x) if math.isfinite(x) and x == int(x) else 0
     except ValueError:            # not a count: refused below, with the accepted forms
         n = 0
     if kind != "hemisphere" or n < 1:

@@ -12,8 +12,8 @@ from ..bench import choose, targets
 from ..brdf import export
 from ..errors import BrdfxError
 from ..lobes import closed_forms
-from .common import (Progress, add_force, add_json, add_select_options, file_name,
-                     select_request, write_json)
+from .common import (Progress, add_force, add_json, add_select_options, exponent,
+                     file_name, select_request, write_json)
 
 TABLE_N = (1, 2, 25, 256, 1000)
 
@@ -26,12 +26,13 @@ def add_commands(sub) -> None:
                    help="export this method only (repeatable): "
                    + ", ".join(m.name for m in lobes.METHODS) + ", or a fitted family "
                    "member fit_exp2_d<1-5>, fit_sq_d<1-5>_k<0-12>, fit_rcp_d<1-5>_k<0-12>")
-    p.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
-                   help="slider range of n (default 1 256)")
+    p.add_argument("--n-range", nargs=2, type=exponent, metavar=("LO", "HI"),
+                   help=f"slider range of n, in {exponent.range} (default 1 256)")
     p.add_argument("--coefficients", choices=lobes.MODES, default=None,
                    help="how coefficients reach the shader (default: the method's own, "
                    "table for the paper's methods)")
-    p.add_argument("--n", type=float, help="the fixed n of --coefficients literal")
+    p.add_argument("--n", type=exponent,
+                   help=f"the fixed n of --coefficients literal, in {exponent.range}")
     p.add_argument("--form", choices=lobes.FORMS, default=None,
                    help="stable (default) or the paper's monomial form")
     p.add_argument("--argument", choices=("NdotH", "RdotV"),
@@ -48,7 +49,8 @@ def add_commands(sub) -> None:
     p.set_defaults(func=run_export)
 
     c = sub.add_parser("coefficients", help="print the paper's coefficients for some n")
-    c.add_argument("n", nargs="*", type=float, help=f"exponents (default {TABLE_N})")
+    c.add_argument("n", nargs="*", type=exponent,
+                   help=f"exponents, in {exponent.range} (default {TABLE_N})")
     add_json(c)
     add_force(c)
     c.set_defaults(func=run_coefficients)

@@ -10,7 +10,8 @@ from ..bench import choose, fit, targets
 from ..bench.choose import DEFAULT_TOLERANCE, ZONES, check_range
 from ..errors import BrdfxError
 from ..brdf import export
-from .common import Progress, add_json, add_targets, write_json
+from .common import (GAMMA, SCALE, Progress, add_json, add_targets, exponent, tolerance,
+                     write_json)
 
 
 def add_commands(sub) -> None:
@@ -24,15 +25,19 @@ def add_commands(sub) -> None:
                        "cheapest on its worst target, with a table of every candidate.")
     add_targets(p)
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--n", type=float, help="a fixed n (coefficients baked)")
-    g.add_argument("--n-range", nargs=2, type=float, metavar=("LO", "HI"),
-                   help="n from a slider over [LO, HI]")
-    p.add_argument("--tolerance", type=float, default=None,
-                   help=f"largest absolute error (default 0.5/255 = {DEFAULT_TOLERANCE:.5f})")
+    g.add_argument("--n", type=exponent,
+                   help=f"a fixed n (coefficients baked), in {exponent.range}")
+    g.add_argument("--n-range", nargs=2, type=exponent, metavar=("LO", "HI"),
+                   help=f"n from a slider over [LO, HI], both in {exponent.range}")
+    p.add_argument("--tolerance", type=tolerance, default=None,
+                   help=f"largest absolute error, in {tolerance.range} (default 0.5/255 = "
+                   f"{DEFAULT_TOLERANCE:.5f})")
     p.add_argument("--display", choices=("8bit", "10bit"), default=None,
                    help="derive the tolerance from half a display step after tone mapping")
-    p.add_argument("--exposure", type=float, default=1.0, help="with --display (default 1)")
-    p.add_argument("--gamma", type=float, default=1.0, help="with --display (default 1)")
+    p.add_argument("--exposure", type=SCALE, default=1.0,
+                   help=f"with --display: a factor, in {SCALE.range} (default 1)")
+    p.add_argument("--gamma", type=GAMMA, default=1.0,
+                   help=f"with --display, in {GAMMA.range} (default 1)")
     p.add_argument("--zone", choices=ZONES, default="lobe",
                    help="where the error counts: lobe (0 <= c <= 1, default) or epicenter")
     p.add_argument("-o", "--output", default=os.path.join("brdfx-out", "fit"),

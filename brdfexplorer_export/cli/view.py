@@ -7,6 +7,7 @@ import pathlib
 import webbrowser
 
 from ..errors import BrdfxError
+from .common import PAGE_MB
 
 
 def add_commands(sub) -> None:
@@ -28,8 +29,9 @@ def add_commands(sub) -> None:
                    help="open the page in the default browser (file:// URL)")
     p.add_argument("--force", action="store_true",
                    help="overwrite OUT.html even if brdfx did not write it")
-    p.add_argument("--max-page-mb", type=float, default=64.0, metavar="MB",
-                   help="refuse a page larger than MB megabytes (default 64)")
+    p.add_argument("--max-page-mb", type=PAGE_MB, default=64.0, metavar="MB",
+                   help=f"refuse a page larger than MB megabytes, in {PAGE_MB.range} "
+                   "(default 64)")
     p.set_defaults(func=run_view)
 
 

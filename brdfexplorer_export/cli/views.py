@@ -5,8 +5,8 @@ from ..backends import open_program
 from ..brdf import params as P
 from ..errors import BrdfxError
 from ..views import compose, framing, geometry, plots
-from .common import (add_backend, add_force, add_param, check_precision, finite,
-                     param_assignments, positive)
+from .common import (EXPOSURE, GAMMA, SCALE, SIZE, add_backend, add_force, add_param,
+                     angle, check_precision, param_assignments)
 
 
 # ---------------------------------------------------------------- shared options
@@ -14,10 +14,10 @@ from .common import (add_backend, add_force, add_param, check_precision, finite,
 def add_view_options(p, many: bool = True) -> None:
     p.add_argument("files", nargs="+" if many else 1, metavar="FILE",
                    help="analytic .brdf file(s)")
-    p.add_argument("--theta-in", type=finite, default=45.0, metavar="DEG",
-                   help="incident theta in degrees (default 45)")
-    p.add_argument("--phi-in", type=finite, default=45.0, metavar="DEG",
-                   help="incident phi in degrees (default 45)")
+    p.add_argument("--theta-in", type=angle, default=45.0, metavar="DEG",
+                   help=f"incident theta in degrees, in {angle.range} (default 45)")
+    p.add_argument("--phi-in", type=angle, default=45.0, metavar="DEG",
+                   help=f"incident phi in degrees, in {angle.range} (default 45)")
     add_param(p)
     p.add_argument("--precision", choices=("float32", "float64"), default="float32",
                    help="evaluation precision (default float32, what BRDF Explorer "
@@ -33,8 +33,8 @@ def add_frame_options(p) -> None:
                    help="bx: BRDF Explorer's fixed view (default; unit hemisphere, guide "
                         "lines 2 long); fit: scale to the largest value with theta_V <= "
                         f"{framing.FIT_MAX_THETA_DEG:g} deg (default with --diff)")
-    p.add_argument("--max", type=positive, default=None, metavar="R", dest="vmax",
-                   help="scale R: values beyond it are clipped (bx: BRDF Explorer's zoom "
+    p.add_argument("--max", type=SCALE, default=None, metavar="R", dest="vmax",
+                   help=f"scale R, in {SCALE.range}: values beyond it are clipped (bx: BRDF Explorer's zoom "
                         "x R; fit: the extent); the figure counts the clipped samples")
 
 
@@ -67,22 +67,26 @@ def add_commands(sub) -> None:
     p = sub.add_parser("cartesian", help="value against theta_V in the plane of incidence")
     add_view_options(p)
     add_plot_options(p)
-    p.add_argument("--phi-v", type=finite, default=None, metavar="DEG",
-                   help="phi of the plotted plane (default: locked to --phi-in)")
+    p.add_argument("--phi-v", type=angle, default=None, metavar="DEG",
+                   help=f"phi of the plotted plane, in {angle.range} (default: locked to "
+                   "--phi-in)")
     p.set_defaults(func=run_cartesian, command_name="cartesian")
 
     p = sub.add_parser("sphere", help="BRDF Explorer's lit sphere",
                        description="An orthographic sphere seen from +z lit by a "
                        "directional light from L: pixel = (BRDF * N.L * 2^exposure)^(1/gamma).")
     add_view_options(p)
-    p.add_argument("--exposure", type=finite, default=0.0, help="stops (default 0)")
-    p.add_argument("--gamma", type=positive, default=2.2, help="display gamma (default 2.2)")
+    p.add_argument("--exposure", type=EXPOSURE, default=0.0,
+                   help=f"stops, in {EXPOSURE.range} (default 0)")
+    p.add_argument("--gamma", type=GAMMA, default=2.2,
+                   help=f"display gamma, in {GAMMA.range} (default 2.2)")
     p.add_argument("--no-ndotl", action="store_true", help="do not multiply by N.L")
     p.add_argument("--no-double-theta", action="store_true",
                    help="light at theta_in, not 2 * theta_in (BRDF Explorer doubles it "
                         "by default)")
-    p.add_argument("--size", type=int, default=256,
-                   help="pixels per side of each sphere image (default 256); a PNG is "
+    p.add_argument("--size", type=SIZE, default=256,
+                   help=f"pixels per side of each sphere image, in {SIZE.range} (default "
+                   "256); a PNG is "
                         "N*SIZE pixels wide for N files and SIZE high, plus bands above "
                         "and below with the names and settings from 128 pixels up")
     p.set_defaults(func=run_sphere, command_name="sphere")

@@ -107,8 +107,8 @@ def tokenize(text: str) -> list[Token]:
     words = {}   # word -> its kind: a shader repeats its names (and a type check costs)
     # the master expression matches at every position (`bad` takes any other
     # character), so finditer's matches are contiguous
-    for i, m in enumerate(_MASTER.finditer(text)):
-        if i > MAX_TOKENS:
+    for m in _MASTER.finditer(text):
+        if len(out) > MAX_TOKENS:   # comments and blank lines are not tokens
             raise GLSLError(f"the shader has more than {MAX_TOKENS} tokens, the "
                             "evaluator's limit (loading stays within about two seconds)",
                             out[-1].pos)

@@ -20,6 +20,7 @@ from importlib import resources
 
 from ... import cache, outputs, parallel
 from ...version import __version__
+from ...brdf.file import read_bytes
 from ...errors import BrdfxError
 from ...glsl import program as glsl_program
 from ...glsl.emit import glsles
@@ -63,9 +64,8 @@ def file_data(path, name: str) -> dict:
     result cache."""
     path = os.fspath(path)
     try:
-        with open(path, "rb") as f:
-            text = f.read()
-    except OSError:                   # the loader says what is wrong with the path
+        text = read_bytes(path)
+    except BrdfxError:                # the loader says what is wrong with the path
         return {"name": name, **_translated(path)}
     got = cache.get_or_compute("page-file", (hashlib.sha256(text).hexdigest(),),
                                lambda: _translated(path))
