@@ -31,6 +31,7 @@ import stat
 import sys
 import tempfile
 import threading
+import urllib.parse
 
 from .version import __version__
 
@@ -143,6 +144,21 @@ def _ours(path: str) -> bool | None:
             and int.from_bytes(head[68:72], "big") == APPLICATION_ID)
 
 
+def _unmarked_cache(path: str) -> bool:
+    """Whether an unmarked file has the schema of brdfx's first caches (read-only look:
+    it is not brdfx's to open for writing)."""
+    try:
+        db = sqlite3.connect(f"file:{urllib.parse.quote(path)}?mode=ro", uri=True)
+        try:
+            version = db.execute("PRAGMA user_version").fetchone()[0]
+            tables = db.execute("SELECT sql FROM sqlite_master").fetchall()
+        finally:
+            db.close()
+    except sqlite3.Error:
+        return False
+    return version == 1 and tables[:1] == [(_TABLE.replace(" IF NOT EXISTS", ""),)]
+
+
 def _state(folder: str, path: str) -> None:
     """Unusable when the folder or the file is not what a cache can be."""
     if os.path.lexists(folder) and not os.path.isdir(folder):
@@ -152,6 +168,9 @@ def _state(folder: str, path: str) -> None:
         raise Unusable(f"{path} is not a regular file; left alone")
     if os.path.exists(path):
         ours = _ours(path)
+        if not ours and _unmarked_cache(path):
+            raise Unusable(f"{path} looks like the cache of an earlier brdfx (made before "
+                           "brdfx marked its files); left alone: remove it to start afresh")
         if not ours:
             raise Unusable(f"{path} is not a brdfx cache (no brdfx mark in its header); "
                            "left alone: move it away, or set BRDFX_CACHE_DIR to another "

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..brdf.file import BrdfFile
 from ..errors import BrdfxError
+from ..glsl import work
 from ..glsl.program import check_work
 from . import sigint
 
@@ -205,7 +206,14 @@ class GLProgram:
 
     def __init__(self, bf: BrdfFile, max_work: int | None = None):
         self.file = bf
-        check_work(bf, max_work)   # Mesa cannot be stopped once it compiles
+        self.max_work = max_work
+        counted = []
+        check_work(bf, max_work, counted)   # Mesa cannot be stopped once it compiles
+        # a loop whose trip count is known only as it runs (`while (true)`, a bound
+        # from a slider): llvmpipe would stop it at a cap of its own and give that
+        # value; the evaluator runs it first on the same samples and refuses what
+        # it refuses, so GL never answers with a capped value
+        self._counted = counted[0] if counted else None
         self.source, first_line = wrapper_source(bf)
         self.shader = compute_shader(context(), self.source, "BRDF", bf, first_line)
 
@@ -236,7 +244,11 @@ class GLProgram:
         shape = arrays[0].shape[:-1]
         count = int(np.prod(shape)) if shape else 1
         data = np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
-        out = run(context(), self.shader, count, [data], 3, self.uniforms(params))
+        uniforms = self.uniforms(params)
+        if self._counted is not None:
+            self._counted.evaluate(*arrays, params=params,
+                                   max_work=work.current(self.max_work))
+        out = run(context(), self.shader, count, [data], 3, uniforms)
         return out.reshape(*shape, 3)
 
 

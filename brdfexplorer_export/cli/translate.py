@@ -4,7 +4,7 @@ from __future__ import annotations
 import os
 
 from .. import outputs
-from ..errors import BrdfxError
+from ..errors import BrdfxError, one_line_name
 from ..glsl import emit
 
 
@@ -36,7 +36,8 @@ def run_translate(args) -> int:
         raise BrdfxError("--host is for --to cuda (plain C++17)")
     outputs.resolve(args.output, args.force)      # before the work
     text = emit.translate(args.file, args.to, host=args.host)
-    mark = (f"// {outputs.SEALED} brdfx translate {os.path.basename(args.file)} "
+    # the name escaped to one line: a newline in it would end the comment
+    mark = (f"// {outputs.SEALED} brdfx translate {one_line_name(os.path.basename(args.file))} "
             f"--to {args.to}{' --host' if args.host else ''}\n")
     if args.to == "glsles":   # `#version` must stay the first line
         first, rest = text.split("\n", 1)

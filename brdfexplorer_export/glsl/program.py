@@ -236,15 +236,19 @@ def work_message(budget: int) -> str:
             "budget (raise it with --max-work or max_work=)")
 
 
-def check_work(bf, max_work: int | None = None) -> int | None:
+def check_work(bf, max_work: int | None = None, loops: list | None = None) -> int | None:
     """Refuse a BrdfFile whose estimate exceeds the budget (a BrdfxError at its BRDF
-    function); the estimate, or None where the evaluator cannot read the shader."""
+    function); the estimate, or None where the evaluator cannot read the shader.
+    loops, a list, receives the BRDF whose loops have no trip count known before they
+    run (the GL backend then counts their work with the evaluator)."""
     try:
         brdf = from_file(bf)
     except BrdfxError:
         return None   # a feature the evaluator lacks: the compiler says what it thinks
     budget = work.current(max_work)
-    n = work.estimate(brdf)
+    n, open_loops = work.estimate_loops(brdf)
+    if open_loops and loops is not None:
+        loops.append(brdf)
     if n > budget:
         raise brdf.error(f"the shader would run about {n:.3g} operations per sample "
                          f"(estimated before compiling), over the work budget of "

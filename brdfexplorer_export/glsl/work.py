@@ -45,14 +45,21 @@ def limit(max_work: int | None):
 def estimate(program) -> int:
     """Operations one sample of program (a resolve.Program, or a BRDF) runs, estimated
     before it runs (see the module doc)."""
+    return estimate_loops(program)[0]
+
+
+def estimate_loops(program) -> tuple[int, list[int]]:
+    """(estimate(program), the text offsets of the loops it reached whose trip count
+    is not known before they run: the estimate counts their bodies once)."""
     prog = getattr(program, "program", program)
     est = _Estimator(prog)
-    return deep.run(est.function, prog.entry)
+    return deep.run(est.function, prog.entry), sorted(set(est.open_loops))
 
 
 class _Estimator:
     def __init__(self, prog):
         self.costs = {}
+        self.open_loops = []      # offsets of loops with no trip count known ahead
         self.writes = Counter()   # symbol -> places that write it
         for f in prog.functions.values():
             self._count_writes(f.body)
@@ -112,9 +119,12 @@ class _Estimator:
         if k is ast.For:
             per = sum(self.expr(x) for x in (s.cond, s.step) if x is not None)
             trips = self._trips(s)
+            if trips is None:
+                self.open_loops.append(s.pos)
             return 1 + self.stmt(s.init) + (1 if trips is None else trips) * \
                 (per + self.stmt(s.body))
         if k in (ast.While, ast.DoWhile):
+            self.open_loops.append(s.pos)
             return 1 + self.expr(s.cond) + self.stmt(s.body)
         return 1
 
