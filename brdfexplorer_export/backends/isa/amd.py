@@ -140,8 +140,10 @@ _OWN_VARIABLES = ("VK_ICD_FILENAMES", "RADV_FORCE_FAMILY", "MESA_SHADER_CACHE_DI
 
 
 def compiler_version() -> str:
-    """The compilers' versions, as reports name them."""
-    return _versions(os.environ.get("BRDFX_RADV_ICD", ICD))
+    """The compilers' versions, as reports name them, with the variables that steer
+    Mesa where any is set (ACO_DEBUG=noopt counts other code)."""
+    env = identity.environment(identity.MESA_PREFIXES, _OWN_VARIABLES)
+    return _versions(os.environ.get("BRDFX_RADV_ICD", ICD)) + (f" with {env}" if env else "")
 
 
 def compiler_identity() -> str:
@@ -149,9 +151,8 @@ def compiler_identity() -> str:
     versions, the files of glslang, the ICD and its driver (SHA-256), and the
     variables that steer Mesa."""
     icd = os.environ.get("BRDFX_RADV_ICD", ICD)
-    env = identity.environment(identity.MESA_PREFIXES, _OWN_VARIABLES)
     files = identity.files(shutil.which("glslangValidator"), icd, _driver(icd))
-    return f"{compiler_version()} {files}" + (f" env {env}" if env else "")
+    return f"{compiler_version()} {files}"
 
 
 @functools.cache

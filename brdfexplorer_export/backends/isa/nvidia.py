@@ -88,7 +88,7 @@ def compiler_identity() -> str:
     t = tools()
     env = identity.environment(identity.NVIDIA_PREFIXES)
     return (f"{compiler_version()} {identity.files(t['nvrtc'], t['ptxas'], t['nvdisasm'])}"
-            + (f" env {env}" if env else ""))
+            + (f" with {env}" if env else ""))
 
 
 class CompileError(Exception):
