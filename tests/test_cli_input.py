@@ -24,7 +24,7 @@ def run(*argv):
     (["eval", BLINN, "--param", "use_RdotV=2"], "check box"),
     (["eval", BLINN, "--theta-in", "nan"], "not a finite number"),
     (["sphere", BLINN, "--exposure", "nan"], "not a finite number"),
-    (["sphere", BLINN, "--gamma", "0"], "must be > 0"),
+    (["sphere", BLINN, "--gamma", "0"], "outside [0.1, 10]"),
     (["sphere", BLINN, "--size", "3"], "--size"),
     (["eval", BLINN, "--samples", "hemisphere:0"], "--samples"),
     (["eval", "--json", BLINN], "is a .brdf file"),

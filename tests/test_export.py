@@ -97,13 +97,13 @@ def test_custom_export_options(tmp_path):
 @pytest.mark.parametrize("args,match", [
     (["export", "--method", "nope"], "unknown method 'nope'"),
     (["export", "--method", "schlick", "--n-range", "5", "2"], "bad n range"),
-    (["export", "--method", "paper_cubic", "--n-range", "0.5", "2"], "start at 1"),
+    (["export", "--method", "paper_cubic", "--n-range", "0.5", "2"], "outside [1, 100000]"),
     (["export", "--method", "paper_cubic", "--n-range", "1.5", "20"], "integer n bounds"),
     (["export", "--method", "paper_cubic", "--coefficients", "literal"], "fixed n"),
     (["export", "--coefficients", "table"], "need --method"),
     (["export", "--method", "schlick", "--form", "paper"], "no 'paper' form"),
     (["export", "-o", "/proc/definitely/not/writable"], "cannot"),
-    (["coefficients", "0.5"], "exponent n must be"),
+    (["coefficients", "0.5"], "outside [1, 100000]"),
 ])
 def test_bad_options_one_line_exit_2(args, match):
     r = run_cli(*args)

@@ -24,7 +24,7 @@ BLINN = os.path.join(os.path.dirname(__file__), "..", "brdfs", "blinn_phong.brdf
 def test_a_table_the_loader_cannot_read_back_is_refused_before_it_is_built(tmp_path,
                                                                             capsys):
     t = time.process_time()
-    assert main(["export", "--method", "paper_combined", "--n-range", "1", "1e7",
+    assert main(["export", "--method", "paper_combined", "--n-range", "1", "1e5",
                  "-o", str(tmp_path)]) == 2
     assert time.process_time() - t < 30   # CPU incl. imports; building took 261 s
     err = capsys.readouterr().err
