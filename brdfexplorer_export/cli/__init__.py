@@ -20,7 +20,7 @@ from ..version import __version__
 from ..errors import BrdfxError
 
 COMMAND_MODULES = ("export", "views", "analysis", "bench", "isa", "fit", "eval", "view",
-                   "translate", "cache")
+                   "translate", "cache", "scene")
 
 DEMO_STEPS = (("export", "demo_step", "demo_outputs"),
               ("analysis", "demo_figures", "figure_outputs"),
@@ -56,9 +56,14 @@ COMMANDS = {
              "file's own GLSL)"),
     "translate": ("translate", "the file's GLSL as CUDA C++, host C++17 or GLSL ES 3.00 source"),
     "cache": ("cache", "the result cache (compiler counts, errors, fits): info or clear"),
+    "scene": ("scene", "BRDF Explorer's Lit Object view: the files' lobes lighting an "
+              "object under an environment (Mesa)"),
+    "compare": ("scene", "two files in the same scene from the same samples: FLIP against "
+                "its noise floor, and their energy"),
 }
 # the commands that read the result cache or run compilers: --no-cache, --jobs, ...
-CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "figures")
+CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "figures",
+          "scene", "compare")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,230 @@
+"""`brdfx scene FILE...` (BRDF Explorer's Lit Object view, headless) and `brdfx compare
+REF TEST` (the same scene from the same samples, judged by FLIP against its noise
+floor)."""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from ..brdf import params as P
+from ..brdf.file import load_file
+from ..errors import BrdfxError
+from .common import (EXPOSURE, GAMMA, Progress, add_force, add_json, add_param, angle,
+                     number, param_assignments, write_json)
+
+SIZE = number(16, 2048, integer=True)
+SCENE_SAMPLES = number(1, 65536, integer=True)
+
+
+def add_scene_options(p) -> None:
+    from .. import scene
+    p.add_argument("--object", choices=scene.OBJECTS, default="sphere",
+                   help="what is lit (default sphere; meshes are scaled to fit [-1, 1])")
+    p.add_argument("--light", choices=scene.LIGHTS, default="ibl",
+                   help="ibl: the environment, sampled as BRDF Explorer samples it "
+                   "(default); directional: one light in eye space")
+    p.add_argument("--env", choices=scene.ENVS, default="furnace",
+                   help="the environment of --light ibl (default furnace: 1 everywhere)")
+    p.add_argument("--samples", type=SCENE_SAMPLES, default=scene.TOTAL_SAMPLES,
+                   help=f"samples per pixel, in {SCENE_SAMPLES.range} (default "
+                   f"{scene.TOTAL_SAMPLES}, BRDF Explorer's)")
+    p.add_argument("--size", type=SIZE, default=512,
+                   help=f"pixels per side, in {SIZE.range} (default 512)")
+    p.add_argument("--theta-in", type=angle, default=45.0, metavar="DEG",
+                   help=f"--light directional: its theta in eye space, in {angle.range} "
+                   "(default 45)")
+    p.add_argument("--phi-in", type=angle, default=45.0, metavar="DEG",
+                   help=f"--light directional: its phi, in {angle.range} (default 45)")
+    p.add_argument("--exposure", type=EXPOSURE, default=0.0,
+                   help=f"display: stops, in {EXPOSURE.range} (default 0)")
+    p.add_argument("--gamma", type=GAMMA, default=2.2,
+                   help=f"display gamma, in {GAMMA.range} (default 2.2)")
+    add_param(p)
+    p.add_argument("-o", "--output", metavar="OUT.png", default=None,
+                   help="the picture (default: ./scene.png or ./compare.png)")
+    add_force(p, "overwrite OUT even if brdfx did not write it")
+
+
+def add_commands(sub) -> None:
+    p = sub.add_parser("scene", help="BRDF Explorer's Lit Object view: the files' lobes "
+                       "lighting an object under an environment (Mesa)",
+                       description="Render each file's BRDF on an object as BRDF "
+                       "Explorer's Lit Object view does: orthographic camera, view "
+                       "vector (0, 0, 1) in eye space, the environment fixed to the "
+                       "camera, BRDF Explorer's sample sequence; display = colour x "
+                       "2^exposure, ^(1/gamma).")
+    p.add_argument("files", nargs="+", metavar="FILE", help="analytic .brdf file(s)")
+    add_scene_options(p)
+    add_json(p, "the linear mean and centre pixel of each image")
+    p.set_defaults(func=run_scene)
+
+    c = sub.add_parser("compare", help="two files in the same scene from the same "
+                       "samples: FLIP against its noise floor, and their energy",
+                       description="Render REF and TEST in one scene from the same "
+                       "sample directions (the difference is the lobes', not Monte "
+                       "Carlo noise) and judge it with NVIDIA's FLIP (LDR-FLIP on the "
+                       "displayed images, HDR-FLIP on the linear ones), beside the "
+                       "noise floor: REF against REF rendered with another scramble.")
+    c.add_argument("files", nargs=2, metavar="FILE", help="REF and TEST (.brdf)")
+    add_scene_options(c)
+    add_json(c, "FLIP statistics, noise floor and energies")
+    c.set_defaults(func=run_compare)
+
+
+def _scene(args, scramble: int = 0):
+    from .. import scene
+    return scene.Scene(object=args.object, light=args.light, env=args.env,
+                       samples=args.samples, size=args.size, theta_in=args.theta_in,
+                       phi_in=args.phi_in, exposure=args.exposure, gamma=args.gamma,
+                       scramble=scramble)
+
+
+def _load(args):
+    files = [load_file(f) for f in args.files]
+    settings = P.settings_for(files, param_assignments(args.param))
+    return files, settings
+
+
+def _check_output(args, default: str):
+    from ..views import plots
+    out = args.output or default
+    if not out.lower().endswith(".png"):
+        raise BrdfxError("the picture is written as PNG: name it OUT.png", out)
+    plots.check_output(out, args.force)
+    if args.json:
+        from .. import outputs
+        outputs.resolve(args.json, args.force)
+    return out
+
+
+def run_scene(args) -> int:
+    from .. import scene
+    out = _check_output(args, "scene.png")
+    files, settings = _load(args)
+    progress = Progress()
+    sc = _scene(args)
+    images, rows = [], []
+    for bf, s in zip(files, settings):
+        progress.stage(f"rendering {bf.path}: {sc.describe()}")
+        img = scene.render(bf, sc, s, progress)
+        images.append(img)
+        inside = img.linear[img.mask]
+        rows.append({"file": bf.path, "params": s, "linear_mean": inside.mean(0).tolist(),
+                     "centre_linear": img.centre().tolist(),
+                     "centre_display": img.display()[sc.size // 2, sc.size // 2].tolist(),
+                     "nonfinite_samples": img.nonfinite})
+    _figure([(bf.path, img) for bf, img in zip(files, images)], sc, out, args.force)
+    report = {"scene": sc.describe(), "images": rows, "picture": out}
+    if args.json:
+        write_json(report, args.json, args.force)
+    else:
+        for r in rows:
+            c = r["centre_display"]
+            print(f"{r['file']}: centre {c} of 255 (linear {r['centre_linear'][0]:.4f}), "
+                  f"mean {np.mean(r['linear_mean']):.4f}"
+                  + (f"; {r['nonfinite_samples']} samples not finite"
+                     if r["nonfinite_samples"] else ""))
+        print(f"picture: {out} ({sc.describe()})")
+    return 0
+
+
+def _stats(flip_map, mask) -> dict:
+    v = flip_map[mask] if mask.any() else flip_map.reshape(-1)
+    return {"mean": float(v.mean()), "p95": float(np.quantile(v, 0.95)),
+            "p99": float(np.quantile(v, 0.99)), "max": float(v.max())}
+
+
+def flip(ref, test, hdr: bool) -> np.ndarray:
+    """The FLIP error map of two images (HDR: linear; LDR: displayed, in [0, 1])."""
+    try:
+        import flip_evaluator
+    except ImportError:
+        raise BrdfxError("FLIP needs NVIDIA's flip-evaluator (pip install flip-evaluator, "
+                         "or the extra .[scene])") from None
+    err, _, _ = flip_evaluator.evaluate(np.ascontiguousarray(ref, np.float32),
+                                        np.ascontiguousarray(test, np.float32),
+                                        "HDR" if hdr else "LDR", inputsRGB=not hdr,
+                                        applyMagma=False)
+    return np.asarray(err, np.float64).reshape(ref.shape[:2])
+
+
+def run_compare(args) -> int:
+    from .. import scene
+    out = _check_output(args, "compare.png")
+    files, settings = _load(args)
+    progress = Progress()
+    sc = _scene(args)
+    progress.stage(f"rendering {len(files)} files and the noise floor: {sc.describe()}")
+    ref, test = (scene.render(bf, sc, s, progress) for bf, s in zip(files, settings))
+    floor = scene.render(files[0], _scene(args, scramble=1), settings[0], progress)
+    progress.stage("FLIP")
+    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
+    maps = {"ldr": flip(ldr(ref), ldr(test), False),
+            "hdr": flip(ref.shown_linear(), test.shown_linear(), True)}
+    noise = flip(ldr(ref), ldr(floor), False)
+    mask = ref.mask | test.mask
+    energy = [scene.albedo(bf, s) for bf, s in zip(files, settings)]
+    report = {"scene": sc.describe(), "ref": files[0].path, "test": files[1].path,
+              "flip": _stats(maps["ldr"], mask), "hdr_flip": _stats(maps["hdr"], mask),
+              "noise_floor": _stats(noise, mask),
+              "energy": {"ref": float(np.mean(energy[0])), "test": float(np.mean(energy[1])),
+                         "ratio": float(np.mean(energy[1]) / np.mean(energy[0]))
+                         if np.mean(energy[0]) > 0 else None},
+              "picture": out}
+    _compare_figure(ref, test, maps["ldr"], files, sc, report, out, args.force)
+    if args.json:
+        write_json(report, args.json, args.force)
+    else:
+        f, n, e = report["flip"], report["noise_floor"], report["energy"]
+        print(f"{sc.describe()}\nFLIP (LDR) {files[1].path} against {files[0].path}: mean "
+              f"{f['mean']:.4f}, p95 {f['p95']:.4f}, p99 {f['p99']:.4f}, max {f['max']:.4f}"
+              f"\nnoise floor (REF against another scramble): mean {n['mean']:.4f}, "
+              f"p99 {n['p99']:.4f}\nfurnace albedo: REF {e['ref']:.4f}, TEST {e['test']:.4f}"
+              + (f" ({e['ratio']:.2f}x)" if e["ratio"] is not None else "")
+              + f"\npicture: {out}")
+    return 0
+
+
+def _figure(items, sc, out, force) -> None:
+    import os
+    import matplotlib.pyplot as plt
+    from ..views import plots
+    fig, axes = plt.subplots(1, len(items), figsize=(4 * len(items), 4.4), squeeze=False)
+    for ax, (path, img) in zip(axes[0], items):
+        ax.imshow(img.display(), interpolation="nearest")
+        ax.set_title(os.path.basename(path), fontsize=10)
+        ax.axis("off")
+    fig.suptitle(f"Lit Object: {sc.describe()}", fontsize=10)
+    plots.save(fig, out, force)
+
+
+def _compare_figure(ref, test, flip_map, files, sc, report, out, force) -> None:
+    import os
+    import matplotlib.pyplot as plt
+    from ..views import plots
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4.6))
+    names = [os.path.basename(b.path) for b in files]
+    axes[0].imshow(ref.display())
+    axes[0].set_title(f"REF {names[0]}", fontsize=9)
+    axes[1].imshow(test.display())
+    axes[1].set_title(f"TEST {names[1]}", fontsize=9)
+    im = axes[2].imshow(flip_map, cmap="magma", vmin=0, vmax=1)
+    fig.colorbar(im, ax=axes[2], fraction=0.046)
+    f = report["flip"]
+    axes[2].set_title(f"FLIP: mean {f['mean']:.3f}, p99 {f['p99']:.3f} (noise floor "
+                      f"{report['noise_floor']['mean']:.3f})", fontsize=9)
+    diff = np.abs(test.shown_linear() - ref.shown_linear()).mean(-1)
+    im = axes[3].imshow(diff, cmap="viridis")
+    fig.colorbar(im, ax=axes[3], fraction=0.046)
+    e = report["energy"]
+    axes[3].set_title(f"|TEST - REF| (linear); furnace albedo {e['ref']:.3f} vs "
+                      f"{e['test']:.3f}", fontsize=9)
+    for ax in axes:
+        ax.axis("off")
+    fig.suptitle(f"Lit Object: {sc.describe()}", fontsize=10)
+    plots.save(fig, out, force)
+
+
+if __name__ == "__main__":   # pragma: no cover
+    sys.exit("run as: brdfx scene|compare")

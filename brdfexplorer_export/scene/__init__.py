@@ -1,0 +1,120 @@
+"""BRDF Explorer's Lit Object view, headless: a .brdf file's own GLSL lighting an
+object under a directional light or an environment, rendered in Mesa.
+
+    img = scene.render(bf, Scene(object="sphere", light="ibl", env="furnace"))
+    img.linear      # (size, size, 3) float64: colour / samples, before exposure
+    img.mask        # (size, size) bool: pixels the object covers
+    img.display()   # BRDF Explorer's display: x 2^exposure, ^(1/gamma), 8-bit
+
+The renderer follows shared/BRDF_EXPLORER.md ("The Lit Object view"): an orthographic
+camera on [-1, 1]^2, the view vector (0, 0, 1) in eye space, the environment fixed to
+the camera; per pixel and sample, BRDF Explorer's sample sequence (stepSize 271,
+totalSamples 4065: u = fract(hash(x, y) / 2^32 + i / 4065), v = the radical inverse of
+i XOR hash(hash(x, y), 1000)) picks a point p on the unit cube's six faces, and the
+sample adds env(p) * max(BRDF(L, V, +Z, +X, +Y), 0) * max(L.z, 0) * 24 |p|^-3 with L
+and V in the pixel's tangent frame. Each pixel's samples run in one GL invocation
+(scene/shader.py), so only the pixel's normal crosses to Mesa, never the samples.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import objects, shader
+
+OBJECTS = objects.BUILT_IN
+LIGHTS = ("ibl", "directional")
+ENVS = shader.ENVS
+SAMPLINGS = ("uniform",)
+TOTAL_SAMPLES = 4065       # BRDF Explorer's totalSamples (15 samples x 271 passes)
+STEP = 271                 # its stepSize: pass p takes samples p, p + 271, ...
+
+
+@dataclass(frozen=True)
+class Scene:
+    object: str = "sphere"
+    light: str = "ibl"
+    env: str = "furnace"
+    samples: int = TOTAL_SAMPLES
+    size: int = 512
+    theta_in: float = 45.0     # the directional light, in eye space
+    phi_in: float = 45.0
+    exposure: float = 0.0
+    gamma: float = 2.2
+    scramble: int = 0          # 0: BRDF Explorer's sequence; k: another (noise floor)
+
+    def describe(self) -> str:
+        light = ("directional light at theta %g, phi %g deg" % (self.theta_in, self.phi_in)
+                 if self.light == "directional" else
+                 f"{self.env} environment, {self.samples} samples per pixel")
+        return f"{self.object}, {light}, {self.size} x {self.size}"
+
+
+@dataclass
+class Image:
+    scene: Scene
+    linear: np.ndarray         # (size, size, 3): the object's colour / samples
+    mask: np.ndarray           # (size, size): covered pixels
+    background: np.ndarray     # (size, size, 3): what BRDF Explorer shows behind it
+    nonfinite: int = 0         # samples whose BRDF was inf or NaN (counted as 0)
+    extra: dict = field(default_factory=dict)
+
+    def shown_linear(self) -> np.ndarray:
+        """The whole image in linear light: the object over its background."""
+        return np.where(self.mask[..., None], self.linear, self.background)
+
+    def display(self) -> np.ndarray:
+        """8-bit RGB as BRDF Explorer shows it: x 2^exposure, ^(1/gamma), rounded."""
+        return to_display(self.shown_linear(), self.scene.exposure, self.scene.gamma)
+
+    def centre(self) -> np.ndarray:
+        """The linear colour of the pixel at the image's centre (just right of and below
+        it for an even size, as the framebuffer has no centre pixel)."""
+        c = self.scene.size // 2
+        return self.linear[c, c]
+
+
+def to_display(linear, exposure: float = 0.0, gamma: float = 2.2) -> np.ndarray:
+    x = np.nan_to_num(np.asarray(linear, np.float64) * 2.0 ** exposure, nan=0.0,
+                      posinf=1.0, neginf=0.0)
+    x = np.clip(x, 0.0, 1.0) ** (1.0 / gamma)
+    return np.round(x * 255.0).astype(np.uint8)
+
+
+def render(bf, scene: Scene, params=None, progress=None) -> Image:
+    """The Lit Object image of BrdfFile bf (its defaults, overridden by params): a
+    pure function of the file's text, the scene, the code and Mesa, kept in the
+    result cache."""
+    from .. import cache
+    from ..backends import gl, identity
+    gbuf = objects.gbuffer(scene.object, scene.size)
+    info = gl.context().info
+    parts = (bf.uniform_declarations() + bf.shader, sorted((params or {}).items()),
+             dataclasses.astuple(scene), info.get("GL_RENDERER"), info.get("GL_VERSION"),
+             identity.loaded(("libgallium", "_dri.so", "libLLVM")),
+             identity.environment(identity.GL_PREFIXES))
+    linear, bad = cache.get_or_compute("scene", parts, lambda: _shaded(
+        bf, gbuf, scene, params, progress))
+    out = np.zeros((scene.size, scene.size, 3))
+    out[gbuf.mask] = linear
+    if scene.light == "directional":
+        background = np.full_like(out, 0.1)          # BRDF Explorer's "No IBL" grey
+    else:
+        background = shader.background(scene.env, scene.size)
+    return Image(scene, out, gbuf.mask, background, bad)
+
+
+def _shaded(bf, gbuf, scene, params, progress):
+    linear, bad = shader.shade(bf, gbuf, scene, params, progress)
+    return linear.astype(np.float32), bad
+
+
+def albedo(bf, params=None, samples: int = 16 * TOTAL_SAMPLES) -> np.ndarray:
+    """The furnace albedo at normal view, integral of max(f, 0) N.L over the sphere of
+    directions with V = N: what one pixel facing the camera shows under the furnace."""
+    gbuf = objects.GBuffer(np.ones((1, 1), bool), np.array([[0.0, 0.0, 1.0]], np.float32),
+                           np.array([[0, 0]], np.int32))
+    linear, _ = shader.shade(bf, gbuf, Scene(samples=samples, size=1), params)
+    return linear[0]
