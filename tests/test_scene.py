@@ -1,0 +1,132 @@
+"""`brdfx scene` and `brdfx compare`: BRDF Explorer's Lit Object view in Mesa, checked
+against an independent quadrature of the files' own shaders (the white furnace), the
+lit sphere view (one directional light) and itself (FLIP of a file against itself)."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from brdfexplorer_export import scene
+from brdfexplorer_export.brdf.file import load_file
+from brdfexplorer_export.glsl import program
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BRDFS = os.path.join(ROOT, "brdfs")
+FILES = ["blinn_phong.brdf", "paper_combined.brdf"]
+
+
+def brdfx(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "brdfexplorer_export", *args],
+                          capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": ROOT}, **kw)
+
+
+def furnace_quadrature(path, params=None) -> float:
+    """The integral of max(f, 0) N.L over the sphere of directions with V = N = z, by
+    Gauss-Legendre in theta (fine near the peak) and the midpoint rule in phi, on the
+    NumPy evaluator in float64: independent of the renderer's sampling."""
+    brdf = program.load(path)
+    x, w = np.polynomial.legendre.leggauss(400)
+    edges = np.concatenate([np.linspace(0.0, 0.5, 9), np.linspace(0.5, np.pi / 2, 5)[1:]])
+    thetas, weights = [], []
+    for a, b in zip(edges[:-1], edges[1:]):           # panels: dense near theta = 0
+        thetas.append((b - a) / 2 * x + (a + b) / 2)
+        weights.append((b - a) / 2 * w)
+    th, wt = np.concatenate(thetas), np.concatenate(weights)
+    nphi = 64
+    ph = (np.arange(nphi) + 0.5) / nphi * 2 * np.pi
+    T, Ph = np.meshgrid(th, ph, indexing="ij")
+    L = np.stack([np.sin(T) * np.cos(Ph), np.sin(T) * np.sin(Ph), np.cos(T)], -1)
+    f = brdf.evaluate(L, np.array([0.0, 0.0, 1.0]), params=params, precision="float64")
+    g = np.maximum(f[..., 0], 0) * np.cos(T) * np.sin(T)
+    return float((g * wt[:, None]).sum() * (2 * np.pi / nphi))
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_the_furnace_centre_is_the_quadrature_within_one_level(name, gl_context):
+    path = os.path.join(BRDFS, name)
+    img = scene.render(load_file(path), scene.Scene(size=64))
+    exact = furnace_quadrature(path)
+    shown = 255 * img.centre()[0] ** (1 / 2.2)
+    assert abs(shown - 255 * exact ** (1 / 2.2)) < 1.0, (shown, exact)
+    assert img.display()[32, 32, 0] == round(shown)
+
+
+def test_the_paper_lobe_reflects_twice_pows_energy(gl_context):
+    pw, pc = (scene.albedo(load_file(os.path.join(BRDFS, f)))[0] for f in FILES)
+    ratio = pc / pw
+    exact = (furnace_quadrature(os.path.join(BRDFS, FILES[1]))
+             / furnace_quadrature(os.path.join(BRDFS, FILES[0])))
+    assert abs(ratio - exact) < 0.01 * exact and 1.9 < exact < 2.1, (ratio, exact)
+
+
+def test_directional_light_is_the_lit_sphere_formula(gl_context):
+    """max(BRDF, 0) N.L at each pixel's normal, the NumPy evaluator at the same normals
+    (the lit sphere view's formula; V = (0, 0, 1))."""
+    path = os.path.join(BRDFS, "blinn_phong.brdf")
+    sc = scene.Scene(light="directional", size=48, theta_in=30, phi_in=60)
+    img = scene.render(load_file(path), sc)
+    gb = scene.objects.sphere(48)
+    L = scene.shader.light_direction(30, 60)
+    f = program.load(path).evaluate(L, np.array([0.0, 0.0, 1.0]), gb.normal.astype(float),
+                                    np.cross([0.0, 1.0, 0.0], gb.normal))
+    want = np.maximum(f, 0) * (gb.normal @ L)[:, None]
+    got = img.linear[img.mask]
+    # float32 rounding of c, raised to n = 100: about 1e-5 of the peak
+    assert np.allclose(got, want, atol=5e-5 * want.max()), np.abs(got - want).max()
+    assert (img.display()[~img.mask] == round(255 * 0.1 ** (1 / 2.2))).all()
+
+
+def test_compare_of_a_file_with_itself_is_zero(tmp_path, gl_context):
+    f = os.path.join(BRDFS, "blinn_phong.brdf")
+    r = brdfx("compare", f, f, "--size", "48", "-o", str(tmp_path / "c.png"), "--json")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    assert rep["flip"] == {"mean": 0.0, "p95": 0.0, "p99": 0.0, "max": 0.0}
+    assert rep["energy"]["ratio"] == 1.0 and rep["noise_floor"]["mean"] > 0
+
+
+def test_compare_pow_with_the_paper_stands_above_the_noise_floor(tmp_path, gl_context):
+    a, b = (os.path.join(BRDFS, f) for f in FILES)
+    r = brdfx("compare", a, b, "--size", "64", "-o", str(tmp_path / "c.png"), "--json")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    assert rep["flip"]["mean"] > 5 * rep["noise_floor"]["mean"], rep
+    assert 1.9 < rep["energy"]["ratio"] < 2.1
+    assert os.path.getsize(tmp_path / "c.png") > 1000
+
+
+def test_scene_writes_its_picture_and_json(tmp_path, gl_context):
+    out = tmp_path / "s.png"
+    r = brdfx("scene", *(os.path.join(BRDFS, f) for f in FILES), "--size", "32",
+              "--object", "torus", "--env", "sky", "-o", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    assert [os.path.basename(i["file"]) for i in rep["images"]] == FILES
+    assert all(len(i["centre_linear"]) == 3 for i in rep["images"])
+    assert "torus, sky environment" in rep["scene"] and out.exists()
+    r = brdfx("scene", os.path.join(BRDFS, FILES[0]), "-o", str(out), "--size", "32")
+    assert r.returncode == 0, r.stderr          # brdfx's own picture: overwritten
+
+
+def test_the_same_scene_is_served_from_the_cache(tmp_path, gl_context, monkeypatch):
+    from brdfexplorer_export import cache
+    monkeypatch.setattr(cache, "_STORE", cache.Store(str(tmp_path)))
+    bf = load_file(os.path.join(BRDFS, "blinn_phong.brdf"))
+    sc = scene.Scene(size=24, env="spot")
+    first = scene.render(bf, sc)
+    calls = []
+    monkeypatch.setattr(scene.shader, "shade", lambda *a, **k: calls.append(1))
+    again = scene.render(bf, sc)
+    assert not calls and np.array_equal(again.linear, first.linear)
+
+
+def test_bad_scene_options_are_one_line(tmp_path):
+    f = os.path.join(BRDFS, "blinn_phong.brdf")
+    for args in (("--size", "1e6"), ("--samples", "0"), ("--object", "cube"),
+                 ("-o", str(tmp_path / "x.jpg"))):
+        r = brdfx("scene", f, *args)
+        assert r.returncode == 2 and r.stderr.count("\n") == 1, (args, r.stderr)
