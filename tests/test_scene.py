@@ -130,3 +130,23 @@ def test_bad_scene_options_are_one_line(tmp_path):
                  ("-o", str(tmp_path / "x.jpg"))):
         r = brdfx("scene", f, *args)
         assert r.returncode == 2 and r.stderr.count("\n") == 1, (args, r.stderr)
+
+
+def test_a_mesh_file_is_read_and_its_content_keys_the_cache(tmp_path, gl_context):
+    trimesh = pytest.importorskip("trimesh")
+    path = tmp_path / "ico.stl"
+    trimesh.creation.icosphere(subdivisions=4).export(str(path))
+    bf = load_file(os.path.join(BRDFS, "blinn_phong.brdf"))
+    sc = scene.Scene(object=str(path), size=48)
+    img = scene.render(bf, sc)
+    ref = scene.render(bf, scene.Scene(size=48))
+    # a fine icosphere under the furnace is the sphere, to the facets' size
+    both = img.mask & ref.mask
+    assert both.sum() > 0.9 * ref.mask.sum()
+    assert abs(img.centre()[0] - ref.centre()[0]) < 0.02
+    trimesh.creation.box().export(str(path))         # another mesh, the same name
+    other = scene.render(bf, sc)
+    assert other.mask.sum() != img.mask.sum()
+    r = brdfx("scene", os.path.join(BRDFS, "blinn_phong.brdf"), "--object",
+              str(tmp_path / "none.obj"), "-o", str(tmp_path / "x.png"))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "none.obj" in r.stderr

@@ -19,8 +19,10 @@ SCENE_SAMPLES = number(1, 65536, integer=True)
 
 def add_scene_options(p) -> None:
     from .. import scene
-    p.add_argument("--object", choices=scene.OBJECTS, default="sphere",
-                   help="what is lit (default sphere; meshes are scaled to fit [-1, 1])")
+    p.add_argument("--object", default="sphere", metavar="sphere|torus|PATH",
+                   help="what is lit: sphere (default), torus, or a mesh file (.obj, .ply, "
+                   ".stl ... through trimesh; scaled to fit [-1, 1] as BRDF Explorer's "
+                   "unitize does)")
     p.add_argument("--light", choices=scene.LIGHTS, default="ibl",
                    help="ibl: the environment, sampled as BRDF Explorer samples it "
                    "(default); directional: one light in eye space")
@@ -81,6 +83,8 @@ def _scene(args, scramble: int = 0):
 
 
 def _load(args):
+    from ..scene import objects
+    objects.identity(args.object)         # a missing or unknown object: before any work
     files = [load_file(f) for f in args.files]
     settings = P.settings_for(files, param_assignments(args.param))
     return files, settings

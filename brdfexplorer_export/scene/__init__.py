@@ -92,7 +92,8 @@ def render(bf, scene: Scene, params=None, progress=None) -> Image:
     gbuf = objects.gbuffer(scene.object, scene.size)
     info = gl.context().info
     parts = (bf.uniform_declarations() + bf.shader, sorted((params or {}).items()),
-             dataclasses.astuple(scene), info.get("GL_RENDERER"), info.get("GL_VERSION"),
+             dataclasses.astuple(scene), objects.identity(scene.object),
+             info.get("GL_RENDERER"), info.get("GL_VERSION"),
              identity.loaded(("libgallium", "_dri.so", "libLLVM")),
              identity.environment(identity.GL_PREFIXES))
     linear, bad = cache.get_or_compute("scene", parts, lambda: _shaded(

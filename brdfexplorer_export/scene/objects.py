@@ -25,12 +25,72 @@ class GBuffer:
     pixel: np.ndarray      # (count, 2) int32 (x, y) of each, y = row from the bottom
 
 
+MESH_FORMATS = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf")
+
+
 def gbuffer(name: str, size: int) -> GBuffer:
+    """The G-buffer of a built-in object or of a mesh file (read with trimesh)."""
     if name == "sphere":
         return sphere(size)
     if name == "torus":
         return mesh(*torus(), size)
-    raise ValueError(f"unknown object {name!r}")
+    return mesh(*read_mesh(name), size)
+
+
+def identity(name: str) -> str:
+    """What an object's pictures depend on: its name, or a mesh file's SHA-256
+    (BrdfxError for a name that is neither a built-in nor a readable mesh file)."""
+    if name in BUILT_IN:
+        return name
+    import hashlib
+    import os
+    from ..brdf.file import read_bytes
+    from ..errors import BrdfxError
+    if os.path.splitext(name)[1].lower() not in MESH_FORMATS:
+        raise BrdfxError(f"--object: not {', '.join(BUILT_IN)} or a mesh file "
+                         f"({', '.join(MESH_FORMATS)})", name)
+    return "sha256:" + hashlib.sha256(read_bytes(name, 256 << 20)).hexdigest()
+
+
+def read_mesh(path: str):
+    """(vertices, smooth vertex normals, triangles) of a mesh file, through trimesh
+    (BRDF Explorer's own teapot.obj opens in it); BrdfxError naming the file."""
+    import io
+    import os
+    from ..brdf.file import read_bytes
+    from ..errors import BrdfxError
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in MESH_FORMATS:
+        raise BrdfxError(f"--object: not sphere, torus or a mesh file "
+                         f"({', '.join(MESH_FORMATS)})", path)
+    data = read_bytes(path, 256 << 20)
+    try:
+        import trimesh
+    except ImportError:
+        raise BrdfxError("reading a mesh needs trimesh (pip install trimesh, or the "
+                         "extra .[scene])", path) from None
+    import logging
+    logging.getLogger("trimesh").setLevel(logging.CRITICAL)   # its fallbacks are not ours
+    try:
+        m = trimesh.load(io.BytesIO(data), file_type=ext[1:], force="mesh", process=True)
+    except Exception as exc:     # trimesh raises many kinds for a malformed file
+        raise BrdfxError(f"not a readable mesh: {str(exc).splitlines()[0][:160]}",
+                         path) from None
+    if not hasattr(m, "faces") or len(m.faces) == 0:
+        raise BrdfxError("the mesh has no triangles", path)
+    verts, faces = np.asarray(m.vertices, np.float64), np.asarray(m.faces, np.int64)
+    return verts, vertex_normals(verts, faces), faces
+
+
+def vertex_normals(verts, faces) -> np.ndarray:
+    """Smooth normals: each vertex's sum of its triangles' area-weighted normals."""
+    a, b, c = (verts[faces[:, k]] for k in range(3))
+    fn = np.cross(b - a, c - a)
+    out = np.zeros_like(verts)
+    for k in range(3):
+        np.add.at(out, faces[:, k], fn)
+    length = np.linalg.norm(out, axis=-1, keepdims=True)
+    return out / np.where(length > 0, length, 1.0)
 
 
 def pixel_centres(size: int) -> np.ndarray:
