@@ -124,6 +124,26 @@ def _text_marked(head: bytes, fh) -> bool:
     return head[span[0]:span[1]].decode() == _digest(itertools.chain([head], rest), span)
 
 
+def _exr_marked(data: bytes) -> bool:
+    """The header attribute "Software" (type string) of an OpenEXR file."""
+    pos = 8                                   # magic, version
+    while pos < len(data):
+        end = data.find(b"\0", pos)
+        if end <= pos:                        # the header's end (or cut off)
+            return False
+        name = data[pos:end]
+        tend = data.find(b"\0", end + 1)
+        if tend < 0 or tend + 5 > len(data):
+            return False
+        kind = data[end + 1:tend]
+        size = struct.unpack("<i", data[tend + 1:tend + 5])[0]
+        value = data[tend + 5:tend + 5 + size]
+        if name == b"Software" and kind == b"string":
+            return bool(_IMAGE_VALUE.match(value))
+        pos = tend + 5 + size
+    return False
+
+
 def _png_marked(data: bytes) -> bool:
     """The tEXt chunk "Software" among the chunks before the first IDAT."""
     pos = 8
@@ -178,6 +198,8 @@ def written_by_brdfx(path) -> bool:
                 return _png_marked(head)
             if head.startswith(b"%PDF-"):
                 return _pdf_marked(path)
+            if head.startswith(b"\x76\x2f\x31\x01"):
+                return _exr_marked(head)
             if head.startswith(b"<?xml"):
                 return bool(_SVG.match(head))
             return _text_marked(head, fh)

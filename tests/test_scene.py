@@ -45,10 +45,11 @@ def furnace_quadrature(path, params=None) -> float:
     return float((g * wt[:, None]).sum() * (2 * np.pi / nphi))
 
 
+@pytest.mark.parametrize("sampling", scene.SAMPLINGS)
 @pytest.mark.parametrize("name", FILES)
-def test_the_furnace_centre_is_the_quadrature_within_one_level(name, gl_context):
+def test_the_furnace_centre_is_the_quadrature_within_one_level(name, sampling, gl_context):
     path = os.path.join(BRDFS, name)
-    img = scene.render(load_file(path), scene.Scene(size=64))
+    img = scene.render(load_file(path), scene.Scene(size=64, sampling=sampling))
     exact = furnace_quadrature(path)
     shown = 255 * img.centre()[0] ** (1 / 2.2)
     assert abs(shown - 255 * exact ** (1 / 2.2)) < 1.0, (shown, exact)
@@ -150,3 +151,53 @@ def test_a_mesh_file_is_read_and_its_content_keys_the_cache(tmp_path, gl_context
     r = brdfx("scene", os.path.join(BRDFS, "blinn_phong.brdf"), "--object",
               str(tmp_path / "none.obj"), "-o", str(tmp_path / "x.png"))
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "none.obj" in r.stderr
+
+
+LAMBERT = ("analytic\n::begin parameters\nfloat q 0 1 1\n::end parameters\n::begin shader\n"
+           "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { return vec3(q / 3.14159265); }"
+           "\n::end shader\n")
+
+
+def latlong(path, img):
+    import OpenImageIO as oiio
+    h, w = img.shape[:2]
+    out = oiio.ImageOutput.create(str(path))
+    out.open(str(path), oiio.ImageSpec(w, h, 3, "float"))
+    out.write_image(np.ascontiguousarray(img, np.float32))
+    out.close()
+
+
+@pytest.mark.parametrize("sampling", scene.SAMPLINGS)
+def test_a_lambertian_lobe_in_a_lat_long_environment_is_its_irradiance(tmp_path, sampling,
+                                                                      gl_context):
+    """An image environment, 2 above the horizon and 0.5 below: a Lambertian lobe
+    (albedo 1) facing up shows (2 + 0.5) / 2 + (2 - 0.5) / 2 n.y (exact irradiance /
+    pi for a two-level sky), both with uniform and importance sampling."""
+    from brdfexplorer_export.brdf.file import loads_file
+    pytest.importorskip("OpenImageIO")
+    img = np.full((64, 128, 3), 0.5)
+    img[:32] = 2.0
+    latlong(tmp_path / "two.exr", img)
+    sc = scene.Scene(size=32, env=str(tmp_path / "two.exr"), sampling=sampling)
+    out = scene.render(loads_file(LAMBERT), sc)
+    gb = scene.objects.sphere(32)
+    want = 1.25 + 0.75 * gb.normal[:, 1]
+    got = out.linear[out.mask][:, 0]
+    assert np.abs(got - want).max() < 0.03, np.abs(got - want).max()
+
+
+def test_scene_writes_a_marked_exr_it_may_overwrite(tmp_path, gl_context):
+    oiio = pytest.importorskip("OpenImageIO")
+    out = tmp_path / "s.exr"
+    f = os.path.join(BRDFS, "blinn_phong.brdf")
+    for _ in range(2):            # the second run overwrites brdfx's own file
+        r = brdfx("scene", f, f, "--size", "24", "-o", str(out))
+        assert r.returncode == 0, r.stderr
+    inp = oiio.ImageInput.open(str(out))
+    img = inp.read_image("float")
+    inp.close()
+    assert img.shape == (24, 48, 3)
+    assert abs(img[12, 12, 0] - 0.2464) < 0.003     # the furnace centre, linear
+    (tmp_path / "mine.exr").write_bytes(b"v/1\x01 not brdfx's")
+    r = brdfx("scene", f, "--size", "24", "-o", str(tmp_path / "mine.exr"))
+    assert r.returncode == 2 and "--force" in r.stderr

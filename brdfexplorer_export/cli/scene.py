@@ -26,8 +26,14 @@ def add_scene_options(p) -> None:
     p.add_argument("--light", choices=scene.LIGHTS, default="ibl",
                    help="ibl: the environment, sampled as BRDF Explorer samples it "
                    "(default); directional: one light in eye space")
-    p.add_argument("--env", choices=scene.ENVS, default="furnace",
-                   help="the environment of --light ibl (default furnace: 1 everywhere)")
+    p.add_argument("--env", default="furnace", metavar="furnace|spot|sky|PATH",
+                   help="the environment of --light ibl, fixed to the camera: furnace "
+                   "(1 everywhere, the default), spot, sky, or a lat-long .hdr/.exr "
+                   "image (OpenImageIO)")
+    p.add_argument("--sampling", choices=scene.SAMPLINGS, default="uniform",
+                   help="uniform over the cube's faces (BRDF Explorer's 'No IS', the "
+                   "default) or importance-sampled by the environment's luminance "
+                   "('IBL IS', with float32 tables)")
     p.add_argument("--samples", type=SCENE_SAMPLES, default=scene.TOTAL_SAMPLES,
                    help=f"samples per pixel, in {SCENE_SAMPLES.range} (default "
                    f"{scene.TOTAL_SAMPLES}, BRDF Explorer's)")
@@ -43,8 +49,9 @@ def add_scene_options(p) -> None:
     p.add_argument("--gamma", type=GAMMA, default=2.2,
                    help=f"display gamma, in {GAMMA.range} (default 2.2)")
     add_param(p)
-    p.add_argument("-o", "--output", metavar="OUT.png", default=None,
-                   help="the picture (default: ./scene.png or ./compare.png)")
+    p.add_argument("-o", "--output", metavar="OUT.png|OUT.exr", default=None,
+                   help="the picture (default: ./scene.png or ./compare.png); scene "
+                   "also writes the linear image as OUT.exr (the files side by side)")
     add_force(p, "overwrite OUT even if brdfx did not write it")
 
 
@@ -79,23 +86,29 @@ def _scene(args, scramble: int = 0):
     return scene.Scene(object=args.object, light=args.light, env=args.env,
                        samples=args.samples, size=args.size, theta_in=args.theta_in,
                        phi_in=args.phi_in, exposure=args.exposure, gamma=args.gamma,
-                       scramble=scramble)
+                       scramble=scramble, sampling=args.sampling)
 
 
 def _load(args):
-    from ..scene import objects
+    from ..scene import env, objects
     objects.identity(args.object)         # a missing or unknown object: before any work
+    env.identity(args.env)
     files = [load_file(f) for f in args.files]
     settings = P.settings_for(files, param_assignments(args.param))
     return files, settings
 
 
-def _check_output(args, default: str):
+def _check_output(args, default: str, exr: bool = False):
+    from .. import outputs
     from ..views import plots
     out = args.output or default
-    if not out.lower().endswith(".png"):
-        raise BrdfxError("the picture is written as PNG: name it OUT.png", out)
-    plots.check_output(out, args.force)
+    if exr and out.lower().endswith(".exr"):
+        outputs.resolve(out, args.force)
+    elif not out.lower().endswith(".png"):
+        raise BrdfxError("the picture is written as PNG" + (" or EXR" if exr else "")
+                         + ": name it OUT.png" + (" or OUT.exr" if exr else ""), out)
+    else:
+        plots.check_output(out, args.force)
     if args.json:
         from .. import outputs
         outputs.resolve(args.json, args.force)
@@ -104,7 +117,7 @@ def _check_output(args, default: str):
 
 def run_scene(args) -> int:
     from .. import scene
-    out = _check_output(args, "scene.png")
+    out = _check_output(args, "scene.png", exr=True)
     files, settings = _load(args)
     progress = Progress()
     sc = _scene(args)
@@ -118,7 +131,13 @@ def run_scene(args) -> int:
                      "centre_linear": img.centre().tolist(),
                      "centre_display": img.display()[sc.size // 2, sc.size // 2].tolist(),
                      "nonfinite_samples": img.nonfinite})
-    _figure([(bf.path, img) for bf, img in zip(files, images)], sc, out, args.force)
+    if out.lower().endswith(".exr"):
+        from .. import outputs
+        from ..scene import env
+        linear = np.concatenate([img.shown_linear() for img in images], axis=1)
+        outputs.write(out, env.exr_bytes(linear), args.force, suffix=".exr")
+    else:
+        _figure([(bf.path, img) for bf, img in zip(files, images)], sc, out, args.force)
     report = {"scene": sc.describe(), "images": rows, "picture": out}
     if args.json:
         write_json(report, args.json, args.force)

@@ -22,12 +22,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import objects, shader
+from . import env, objects, shader
 
 OBJECTS = objects.BUILT_IN
 LIGHTS = ("ibl", "directional")
-ENVS = shader.ENVS
-SAMPLINGS = ("uniform",)
+ENVS = env.BUILT_IN
+SAMPLINGS = ("uniform", "importance")
 TOTAL_SAMPLES = 4065       # BRDF Explorer's totalSamples (15 samples x 271 passes)
 STEP = 271                 # its stepSize: pass p takes samples p, p + 271, ...
 
@@ -44,11 +44,13 @@ class Scene:
     exposure: float = 0.0
     gamma: float = 2.2
     scramble: int = 0          # 0: BRDF Explorer's sequence; k: another (noise floor)
+    sampling: str = "uniform"  # or "importance" (of the environment, as "IBL IS")
 
     def describe(self) -> str:
         light = ("directional light at theta %g, phi %g deg" % (self.theta_in, self.phi_in)
                  if self.light == "directional" else
-                 f"{self.env} environment, {self.samples} samples per pixel")
+                 f"{self.env} environment, {self.samples} samples per pixel"
+                 + (", importance-sampled" if self.sampling == "importance" else ""))
         return f"{self.object}, {light}, {self.size} x {self.size}"
 
 
@@ -93,6 +95,7 @@ def render(bf, scene: Scene, params=None, progress=None) -> Image:
     info = gl.context().info
     parts = (bf.uniform_declarations() + bf.shader, sorted((params or {}).items()),
              dataclasses.astuple(scene), objects.identity(scene.object),
+             env.identity(scene.env),
              info.get("GL_RENDERER"), info.get("GL_VERSION"),
              identity.loaded(("libgallium", "_dri.so", "libLLVM")),
              identity.environment(identity.GL_PREFIXES))

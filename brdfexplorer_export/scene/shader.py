@@ -11,9 +11,13 @@ Built-in environments, as GLSL functions of an eye-space direction d:
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..backends import gl
+from ..errors import BrdfxError
+from . import env as envs
 
 ENVS = ("furnace", "spot", "sky")
 
@@ -39,12 +43,21 @@ _HEAD = f"""#version 430
 layout(local_size_x = {gl.LOCAL_SIZE}) in;
 layout(std430, binding = 0) readonly buffer BrdfxN {{ float brdfx_n[]; }};
 layout(std430, binding = 1) readonly buffer BrdfxP {{ int brdfx_p[]; }};
-layout(std430, binding = 2) writeonly buffer BrdfxOut {{ float brdfx_out[]; }};
+layout(std430, binding = 2) buffer BrdfxOut {{ float brdfx_out[]; }};
 uniform uint brdfx_count;
-uniform int brdfx_samples;
+uniform int brdfx_first;      // this pass's samples: first .. first + count - 1
+uniform int brdfx_pass;
 uniform int brdfx_total;
 uniform uint brdfx_scramble;
 uniform vec3 brdfx_light;
+uniform int brdfx_face;
+#if BRDFX_TABLE
+layout(std430, binding = 3) readonly buffer BrdfxEnv {{ float brdfx_strip[]; }};
+#endif
+#if BRDFX_IMPORTANCE
+layout(std430, binding = 4) readonly buffer BrdfxCdf {{ float brdfx_cdf[]; }};
+layout(std430, binding = 5) readonly buffer BrdfxPdf {{ float brdfx_pdf[]; }};
+#endif
 """
 
 _TAIL = """
@@ -74,6 +87,33 @@ vec3 brdfx_cube_point(float u, float v)
     if (face == 4) return vec3(s, -t, 1.0);
     return vec3(-s, -t, -1.0);
 }
+#if BRDFX_TABLE
+vec3 brdfx_texel(float u, float v)
+{
+    int c = min(int(u * float(6 * brdfx_face)), 6 * brdfx_face - 1);
+    int r = min(int(v * float(brdfx_face)), brdfx_face - 1);
+    int k = 3 * (r * 6 * brdfx_face + c);
+    return vec3(brdfx_strip[k], brdfx_strip[k + 1], brdfx_strip[k + 2]);
+}
+#endif
+#if BRDFX_IMPORTANCE
+// the cell k of cdf[base .. base + n] with cdf[k] <= x < cdf[k + 1], and where x lies
+// in it (the CDF is piecewise linear: uniform within a texel)
+// (the search is unrolled: llvmpipe stops a loop after 65535 iterations in all, and
+// a loop here would count every sample's steps)
+float brdfx_invert(int base, int n, float x, out int cell)
+{
+    int lo = 0, hi = n, mid;
+    if (n > brdfx_face) {   // a row of 6F columns
+BRDFX_SEARCH_COLUMNS
+    } else {                // F rows
+BRDFX_SEARCH_ROWS
+    }
+    cell = lo;
+    float a = brdfx_cdf[base + lo], b = brdfx_cdf[base + lo + 1];
+    return b > a ? clamp((x - a) / (b - a), 0.0, 0.99999994) : 0.5;
+}
+#endif
 bool brdfx_finite(vec3 f)
 {
     return !(any(isnan(f)) || any(isinf(f)));
@@ -96,9 +136,24 @@ void main()
         s1 = brdfx_hash(s1, brdfx_scramble);
     uint s2 = brdfx_hash(s1, 1000u);
     float u0 = float(s1) / 4294967296.0;
-    for (int k = 0; k < brdfx_samples; k++) {
+    float done = 0.0;
+    for (int j = 0; j < brdfx_pass; j++) {
+        int k = brdfx_first + j;
+        if (k >= brdfx_total)
+            break;
+        done += 1.0;
         float u = fract(u0 + float(k) / float(brdfx_total));
         float v = brdfx_radical_inverse(uint(k) ^ s2);
+        float weight = 1.0;
+#if BRDFX_IMPORTANCE
+        int row, col;
+        float in_row = brdfx_invert(0, brdfx_face, v, row);
+        float in_col = brdfx_invert(brdfx_face + 1 + row * (6 * brdfx_face + 1),
+                                    6 * brdfx_face, u, col);
+        v = (float(row) + in_row) / float(brdfx_face);
+        u = (float(col) + in_col) / float(6 * brdfx_face);
+        weight = 1.0 / brdfx_pdf[row * 6 * brdfx_face + col];
+#endif
         vec3 p = brdfx_cube_point(u, v);
         vec3 Le = normalize(p);
         vec3 L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
@@ -108,9 +163,18 @@ void main()
             continue;
         }
         float r2 = dot(p, p);
-        sum += brdfx_env(Le) * max(f, vec3(0.0)) * max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2)));
+#if BRDFX_TABLE
+        vec3 env = brdfx_texel(u, v);
+#else
+        vec3 env = brdfx_env(Le);
+#endif
+        vec3 value = env * max(f, vec3(0.0)) * max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2)))
+                     * weight;
+#if BRDFX_IMPORTANCE
+        value = min(value, vec3(50.0));    // BRDF Explorer clamps each sample at 50
+#endif
+        sum += value;
     }
-    sum /= float(brdfx_samples);
 #else
     vec3 Le = brdfx_light;
     vec3 L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
@@ -119,23 +183,39 @@ void main()
         sum = max(f, vec3(0.0)) * dot(Le, n);
     else
         bad = 1.0;
+    float done = 1.0;
 #endif
-    brdfx_out[4u * i] = sum.x;
-    brdfx_out[4u * i + 1u] = sum.y;
-    brdfx_out[4u * i + 2u] = sum.z;
-    brdfx_out[4u * i + 3u] = bad;
+    // summed over the passes; the samples run and those not finite, for the check
+    brdfx_out[6u * i] += sum.x;
+    brdfx_out[6u * i + 1u] += sum.y;
+    brdfx_out[6u * i + 2u] += sum.z;
+    brdfx_out[6u * i + 3u] += bad;
+    brdfx_out[6u * i + 4u] += done;
 }
 """
 
-# pixels per dispatch: a dispatch of all 200k pixels x 4065 samples would hold
-# Mesa for a minute with no progress and no Ctrl-C
-_BATCH = 16384
+# pixels per batch, samples per dispatch: one dispatch of every pixel's 4065 samples
+# would hold Mesa for a minute with no progress and no Ctrl-C; and llvmpipe ends any
+# loop after 65535 iterations in all (the file's own loops included), so a pass runs
+# few enough samples that a BRDF's loops may take 1000 steps a call
+_BATCH = 32768
+PASS = 64
 
 
-def source(bf, ibl: bool, env: str) -> tuple[str, int]:
-    """(compute shader text, the line where the file's snippet starts)."""
-    head = _HEAD + f"#define BRDFX_IBL {int(ibl)}\n" + bf.uniform_declarations()
-    tail = _ENV_GLSL[env] + _TAIL
+def source(bf, ibl: bool, env: str, table: bool = False,
+           importance: bool = False, face: int = 1) -> tuple[str, int]:
+    """(compute shader text, the line where the file's snippet starts): env a
+    built-in's name (its GLSL) unless table (the strip in a buffer)."""
+    head = (f"#define BRDFX_IBL {int(ibl)}\n#define BRDFX_TABLE {int(table)}\n"
+            f"#define BRDFX_IMPORTANCE {int(importance)}\n")
+    head = _HEAD.replace("uniform uint brdfx_count;", head + "uniform uint brdfx_count;")
+    head += bf.uniform_declarations()
+    step = ("        mid = (lo + hi) / 2;\n        if (hi - lo > 1) { if (brdfx_cdf[base + mid] "
+            "<= x) lo = mid; else hi = mid; }\n")
+    steps = (lambda n: step * max(1, math.ceil(math.log2(n))))   # noqa: E731
+    tail = ("" if table else _ENV_GLSL[env]) + (
+        _TAIL.replace("BRDFX_SEARCH_COLUMNS\n", steps(6 * face))
+        .replace("BRDFX_SEARCH_ROWS\n", steps(face)))
     return head + bf.shader + tail, head.count("\n") + 1
 
 
@@ -150,27 +230,67 @@ def shade(bf, gbuf, scene, params=None, progress=None):
     from ..glsl.program import check_work
     check_work(bf)                      # Mesa cannot be stopped once it compiles
     ibl = scene.light == "ibl"
-    text, first = source(bf, ibl, scene.env)
+    environment = envs.Environment(scene.env) if ibl else None
+    tables = environment.tables() if ibl and scene.sampling == "importance" else None
+    table = ibl and (tables is not None or not environment.built_in)
+    extra = []
+    if table:
+        extra.append(environment.strip())
+    if tables is not None:
+        extra += list(tables)
+    text, first = source(bf, ibl, scene.env, table, tables is not None,
+                         environment.face if environment else 1)
     ctx = gl.context()
     prog = gl.compute_shader(ctx, text, "the Lit Object shader", bf, first)
     uniforms = gl_program_uniforms(bf, params)
-    uniforms.update({"brdfx_samples": int(scene.samples), "brdfx_total": int(scene.samples),
+    uniforms.update({"brdfx_total": int(scene.samples) if ibl else 1,
                      "brdfx_scramble": int(scene.scramble) & 0xFFFFFFFF,
                      "brdfx_light": tuple(float(x) for x in light_direction(
-                         scene.theta_in, scene.phi_in))})
+                         scene.theta_in, scene.phi_in)),
+                     "brdfx_face": environment.face if environment else 1,
+                     "brdfx_pass": PASS})
     count = gbuf.normal.shape[0]
-    out = np.zeros((count, 4), np.float32)
+    total = int(scene.samples) if ibl else 1
+    out = np.zeros((count, 6), np.float32)
     for start in range(0, count, _BATCH):
         stop = min(count, start + _BATCH)
-        with gl.sigint.ends_process():
-            out[start:stop] = gl.run(ctx, prog, stop - start,
-                                     [gbuf.normal[start:stop],
-                                      gbuf.pixel[start:stop].view(np.float32)],
-                                     4, uniforms)
+        out[start:stop] = run(ctx, prog, stop - start,
+                              [gbuf.normal[start:stop],
+                               gbuf.pixel[start:stop].view(np.float32)], extra,
+                              uniforms, total)
         if progress:
             progress(f"shading {stop} of {count} pixels")
     prog.release()
-    return out[:, :3].astype(np.float64), int(out[:, 3].sum())
+    if not (out[:, 4] == total).all():   # every sample ran (no loop was cut short)
+        raise BrdfxError(f"the Lit Object pass ran {int(out[:, 4].min())} of {total} "
+                         "samples on some pixel (Mesa stopped a loop)", bf.path)
+    return out[:, :3].astype(np.float64) / total, int(out[:, 3].sum())
+
+
+def run(ctx, prog, count, inputs, tables, uniforms, total) -> np.ndarray:
+    """Every pass of PASS samples over count pixels, summed on the device: inputs at
+    bindings 0 and 1, the sums (count x 6) at 2, the tables at 3, 4, 5."""
+    ctx.__enter__()
+    bufs = [ctx.buffer(np.ascontiguousarray(a, np.float32).tobytes()) for a in inputs]
+    out = ctx.buffer(np.zeros(max(count, 1) * 6, np.float32).tobytes())
+    extra = [ctx.buffer(np.ascontiguousarray(t, np.float32).tobytes()) for t in tables]
+    try:
+        for i, b in enumerate(bufs):
+            b.bind_to_storage_buffer(i)
+        out.bind_to_storage_buffer(2)
+        for i, b in enumerate(extra):
+            b.bind_to_storage_buffer(3 + i)
+        gl.set_uniforms(prog, {**uniforms, "brdfx_count": count})
+        for first in range(0, total, PASS):
+            gl.set_uniforms(prog, {"brdfx_first": first})
+            with gl.sigint.ends_process():
+                prog.run((count + gl.LOCAL_SIZE - 1) // gl.LOCAL_SIZE)
+            ctx.memory_barrier()
+        res = np.frombuffer(out.read(), np.float32)[:count * 6].copy()
+    finally:
+        for b in bufs + extra + [out]:
+            b.release()
+    return res.reshape(count, 6)
 
 
 def gl_program_uniforms(bf, params=None) -> dict:
@@ -182,26 +302,13 @@ def gl_program_uniforms(bf, params=None) -> dict:
         out[p.name] = (bool(v) if p.kind == "bool" else
                        tuple(float(x) for x in v) if p.kind == "color" else float(v))
     if params:
-        from ..errors import BrdfxError
         raise BrdfxError(f"unknown parameter(s): {', '.join(sorted(params))}", bf.path)
     return out
 
 
-def background(env: str, size: int) -> np.ndarray:
+def background(spec: str, size: int) -> np.ndarray:
     """What BRDF Explorer shows behind the object: the environment along
-    (2 uv - 1, -1), a 90 degree field of view (evaluated here for the built-ins)."""
+    (2 uv - 1, -1), a 90 degree field of view."""
     c = (np.arange(size) + 0.5) / size * 2.0 - 1.0
     x, y = np.meshgrid(c, -c)
-    d = np.stack([x, y, -np.ones_like(x)], -1)
-    d /= np.linalg.norm(d, axis=-1, keepdims=True)
-    if env == "furnace":
-        return np.ones(d.shape)
-    if env == "spot":
-        axis = np.array([0.5, 0.7, 0.5]) / np.linalg.norm([0.5, 0.7, 0.5])
-        inside = d @ axis > 0.98480775
-        return np.where(inside[..., None], 20.0, 0.05) * np.ones(3)
-    sun = np.array([-0.3, 0.8, 0.5]) / np.linalg.norm([-0.3, 0.8, 0.5])
-    t = np.sqrt(np.clip(d[..., 1], 0.0, None))[..., None]
-    sky = (1 - t) * np.array([0.9, 0.95, 1.0]) + t * np.array([0.25, 0.45, 0.9])
-    sky = np.where(d[..., 1:2] < 0, np.array([0.18, 0.17, 0.16]), sky)
-    return np.where((d @ sun > 0.99862953)[..., None], np.array([60.0, 56.0, 48.0]), sky)
+    return envs.Environment(spec).radiance(np.stack([x, y, -np.ones_like(x)], -1))
