@@ -201,3 +201,38 @@ def test_scene_writes_a_marked_exr_it_may_overwrite(tmp_path, gl_context):
     (tmp_path / "mine.exr").write_bytes(b"v/1\x01 not brdfx's")
     r = brdfx("scene", f, "--size", "24", "-o", str(tmp_path / "mine.exr"))
     assert r.returncode == 2 and "--force" in r.stderr
+
+
+def test_select_with_the_scene_as_the_tolerance(tmp_path, gl_context):
+    """The winner's FLIP against pow is within --max-flip at every sampled n, the
+    answer is the same run after run (from a fresh cache and from a warm one), and
+    the paper's combined lobe is refused: its tail's glow is visible."""
+    args = ("select", "--n-range", "16", "256", "--scene", "sphere:furnace",
+            "--max-flip", "0.05", "--target", "opcount", "--scene-size", "32", "--json")
+    answers = []
+    for k in range(3):
+        env = {"BRDFX_CACHE_DIR": str(tmp_path / ("c0" if k else "fresh"))}
+        r = subprocess.run([sys.executable, "-m", "brdfexplorer_export", *args],
+                           capture_output=True, text=True,
+                           env={**os.environ, "PYTHONPATH": ROOT, **env})
+        assert r.returncode == 0, r.stderr[-2000:]
+        answers.append(json.loads(r.stdout))
+    assert len({a["winner"] for a in answers}) == 1
+    a = answers[0]
+    assert a["metric"] == "scene_flip_p99" and a["winner"]
+    win = next(c for c in a["candidates"] if c["id"] == a["winner"])
+    assert set(win["scene_flip"]) == {"16", "64", "256"}
+    assert max(win["scene_flip"].values()) <= 0.05
+    paper = next(c for c in a["candidates"] if c["id"] == "paper_combined/table:16-256")
+    assert max(paper["scene_flip"].values()) > 0.05 and not paper["kept"]
+
+
+def test_scene_options_of_select_are_checked(tmp_path):
+    for args, words in ((("--scene", "sphere"), "OBJECT:ENV"),
+                        (("--scene", "sphere:furnace:sun"), "light"),
+                        (("--scene", "sphere:nowhere.png"), "--env"),
+                        (("--max-flip", "0.1"), "goes with --scene"),
+                        (("--scene", "sphere:furnace", "--tolerance", "0.01"), "--max-flip")):
+        r = brdfx("select", "--target", "opcount", *args, cwd=str(tmp_path))
+        assert r.returncode == 2 and words in r.stderr and r.stderr.count("\n") == 1, \
+            (args, r.stderr)

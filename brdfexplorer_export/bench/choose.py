@@ -79,7 +79,9 @@ class Candidate:
                 "max_error": self.max_error, "worst_n": self.worst_n,
                 "cost_spread_ns": self.extra.get("spread_ns"),
                 "costs": self.costs, "worst_vs_pow": self.worst[0] if self.costs else None,
-                "decided_by": self.worst[1], "kept": self.kept, "reason": self.reason}
+                "decided_by": self.worst[1], "kept": self.kept, "reason": self.reason,
+                **({"scene_flip": self.extra["scene_flip"]}
+                   if "scene_flip" in self.extra else {})}
 
 
 def check_range(lo: float, hi: float) -> None:
@@ -354,7 +356,8 @@ class Selection:
 
     def as_json(self) -> dict:
         w = self.winner
-        return {"method": w.variant.method if w else None,
+        return {"winner": w.variant.id if w else None,
+                "method": w.variant.method if w else None,
                 "variant": w.variant.id if w else None,
                 "delivery": w.variant.describe() if w else None,
                 "max_error": w.max_error if w else None,
@@ -374,17 +377,25 @@ def select(lo: float, hi: float, *, targets: targets_mod.Targets | None = None,
            zone: str = "lobe", regime: str = targets_mod.REGIME_DEFAULT,
            quick: bool = False, repeats: int = 5, fitted: bool = True,
            evaluator: bool = False, whole_files: bool = False,
-           progress=None) -> Selection:
+           scene=None, progress=None) -> Selection:
     """The cheapest lobe for n in [lo, hi] whose float32 error stays within tolerance.
 
     Candidates: candidate_variants(lo, hi, fitted). Errors: float32 as compiled on
     Mesa (on the GPU device when "gpu" is a target), with evaluator also through the
     NumPy GLSL evaluator. Costs: only for the candidates within the tolerance, on
     every target (targets.parse's default when None; counted in the regime; with
-    whole_files the whole exported file on GPU compiler targets). The rule: choose()."""
+    whole_files the whole exported file on GPU compiler targets). The rule: choose().
+
+    scene: None, or (SceneSpec, max_flip, stat, size, samples): the scene is the
+    tolerance (bench/scene_judge.py): a candidate's error is its worst FLIP against
+    pow's image over the sampled n, and max_flip the tolerance."""
     check_range(lo, hi)
     check_tolerance(tolerance)
     metric = metric_name(relative, zone)
+    if scene is not None:
+        spec, tolerance, stat, size, samples = scene
+        check_tolerance(tolerance)
+        metric = f"scene_flip_{stat}"
     targets_mod.check_regime(regime)
     targets = targets if targets is not None else targets_mod.parse(None)
     stage = getattr(progress, "stage", progress)
@@ -397,8 +408,16 @@ def select(lo: float, hi: float, *, targets: targets_mod.Targets | None = None,
     if stage:
         stage(f"errors of {len(live)} candidates in float32 on {gl.renderer(ctx)}"
               + (" and in the GLSL evaluator" if evaluator else ""))
-    measure_errors(cands, ctx, lo=lo, hi=hi, metric=metric, quick=quick,
-                   evaluator=evaluator, progress=progress)
+    if scene is None:
+        measure_errors(cands, ctx, lo=lo, hi=hi, metric=metric, quick=quick,
+                       evaluator=evaluator, progress=progress)
+    else:
+        from . import scene_judge
+        if stage:
+            stage(f"rendering {spec.describe()} at n = "
+                  f"{', '.join(f'{n:g}' for n in scene_judge.scene_ns(lo, hi))} "
+                  f"({size} x {size}, {samples} samples): pow and {len(live)} candidates")
+        scene_judge.judge(cands, lo, hi, spec, stat, size, samples, progress)
     can_win = [c for c in live if c.max_error is not None and c.max_error <= tolerance]
     if stage:
         stage(f"costing {len(can_win)} of {len(live)} candidates (the others fail the "

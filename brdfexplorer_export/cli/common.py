@@ -59,6 +59,8 @@ def number(lo: float, hi: float, *, integer: bool = False, lo_open: bool = False
 exponent = number(*N_LIMITS)
 tolerance = number(0.0, 10.0, lo_open=True)   # absolute (of a peak of 1) or relative
 JOBS = number(1, 256, integer=True)
+FLIP = number(0.0, 1.0, lo_open=True)
+SCENE_SIZE = number(16, 1024, integer=True)
 WORK = number(1, 1e12, integer=True)
 angle = number(-360.0, 360.0)                  # degrees
 EXPOSURE = number(-64.0, 64.0)                 # stops
@@ -157,6 +159,17 @@ def add_select_options(p, *, n_range: bool = True) -> None:
                    help="lobe (0 <= c <= 1; default) or epicenter (cos^n >= 0.5)")
     add_targets(p)
     p.add_argument("--quick", action="store_true", help="fewer samples and repeats")
+    g = p.add_argument_group("the scene as the tolerance")
+    g.add_argument("--scene", metavar="OBJECT:ENV[:LIGHT]", default=None,
+                   help="judge candidates by their Lit Object image against pow's (e.g. "
+                   "torus:sky, sphere:furnace): FLIP at the n range's ends and middle")
+    g.add_argument("--max-flip", type=FLIP, default=None, metavar="X",
+                   help=f"with --scene: the largest FLIP, in {FLIP.range} (default 0.05)")
+    g.add_argument("--flip-stat", choices=("mean", "p99"), default="p99",
+                   help="with --scene: which FLIP statistic is held to --max-flip "
+                   "(default p99)")
+    g.add_argument("--scene-size", type=SCENE_SIZE, default=256, metavar="N",
+                   help=f"with --scene: pixels per side, in {SCENE_SIZE.range} (default 256)")
 
 
 def select_request(args, progress=None):
@@ -168,9 +181,20 @@ def select_request(args, progress=None):
     if chosen.note:
         print(f"brdfx: note: {chosen.note}", file=sys.stderr)
     tol = choose.DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance
+    scene = None
+    if getattr(args, "scene", None):
+        from ..bench import scene_judge
+        if args.tolerance is not None or args.relative or args.zone:
+            raise BrdfxError("--scene is the tolerance: --tolerance, --relative and "
+                             "--zone do not apply (use --max-flip)")
+        scene = (scene_judge.SceneSpec.parse(args.scene),
+                 0.05 if args.max_flip is None else args.max_flip, args.flip_stat,
+                 args.scene_size, 4065)
+    elif getattr(args, "max_flip", None) is not None:
+        raise BrdfxError("--max-flip goes with --scene")
     return choose.select(lo, hi, targets=chosen, tolerance=tol, relative=args.relative,
                          zone=args.zone or "lobe", regime=args.regime, quick=args.quick,
-                         progress=progress)
+                         scene=scene, progress=progress)
 
 
 def check_precision(args) -> None:

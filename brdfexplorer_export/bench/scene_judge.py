@@ -1,0 +1,116 @@
+"""The scene as the tolerance (`select --scene OBJECT:ENV[:LIGHT] --max-flip X`): a
+candidate is good enough when its Lit Object image stays within X of pow's, by FLIP,
+at every sampled n of the range.
+
+Each candidate is exported as the .brdf file `export --auto` would write for it, and
+rendered beside the exported blinn_phong.brdf at the same n, from the same sample
+directions (BRDF Explorer's sequence), so the FLIP is the lobes' difference, not Monte
+Carlo noise. Every image is a pure function of the file's text, the scene and Mesa,
+and is kept in the result cache (scene.render); candidates whose files are the same
+text render once.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import lobes, scene
+from ..brdf import export
+from ..errors import BrdfxError
+
+FLIP_STATS = ("mean", "p99")
+SCENE_N = 3            # sampled n: the range's ends and its geometric middle
+
+
+@dataclass(frozen=True)
+class SceneSpec:
+    object: str
+    env: str
+    light: str = "ibl"
+
+    @classmethod
+    def parse(cls, text: str) -> "SceneSpec":
+        parts = text.split(":")
+        if len(parts) not in (2, 3) or not all(parts):
+            raise BrdfxError(f"--scene {text!r}: expected OBJECT:ENV[:LIGHT], e.g. "
+                             "torus:sky or sphere:furnace:ibl")
+        light = parts[2] if len(parts) == 3 else "ibl"
+        if light not in scene.LIGHTS:
+            raise BrdfxError(f"--scene {text!r}: light {light!r} is not "
+                             f"{' or '.join(scene.LIGHTS)}")
+        from ..scene import env, objects
+        objects.identity(parts[0])
+        env.identity(parts[1])
+        return cls(parts[0], parts[1], light)
+
+    def describe(self) -> str:
+        return f"{self.object}:{self.env}:{self.light}"
+
+
+def scene_ns(lo: float, hi: float) -> list[float]:
+    """The n at which the scene is judged: lo, the geometric middle, hi (rounded to
+    integers above 2, as sliders are set)."""
+    if hi <= lo:
+        return [lo]
+    mid = math.sqrt(lo * hi)
+    ns = [lo, round(mid) if mid > 2 else mid, hi]
+    return sorted(set(ns))
+
+
+def _file(spec):
+    return export.build(spec)
+
+
+def _pow_file(lo: float, hi: float):
+    m = lobes.get("blinn_phong")
+    return _file(export.ExportSpec("blinn_phong", (m.name,), lobes.Delivery(
+        mode=lobes.default_mode(m), n_range=(lo, hi))))
+
+
+def flip_of(ref: scene.Image, test: scene.Image, stat: str) -> float:
+    from ..cli.scene import flip     # FLIP's one door (flip-evaluator)
+    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
+    err = flip(ldr(ref), ldr(test), False)
+    mask = ref.mask | test.mask
+    v = err[mask] if mask.any() else err.reshape(-1)
+    return float(v.mean() if stat == "mean" else np.quantile(v, 0.99))
+
+
+def judge(candidates, lo: float, hi: float, spec: SceneSpec, stat: str = "p99",
+          size: int = 256, samples: int = scene.TOTAL_SAMPLES, progress=None) -> None:
+    """Set each live candidate's max_error to its worst scene FLIP over scene_ns and
+    worst_n to where; extra["scene_flip"] holds every n's value."""
+    from ..cli.scene import flip  # noqa: F401  (FLIP missing: said before any render)
+    if stat not in FLIP_STATS:
+        raise BrdfxError(f"--flip-stat must be {' or '.join(FLIP_STATS)}, not {stat!r}")
+    sc = scene.Scene(object=spec.object, env=spec.env, light=spec.light, size=size,
+                     samples=samples)
+    ref_file = _pow_file(lo, hi)
+    ns = scene_ns(lo, hi)
+    refs = {}
+    for n in ns:
+        refs[n] = scene.render(ref_file, sc, {"n": n} if _has_n(ref_file) else None)
+    from ..bench import choose
+    live = [c for c in candidates if c.variant is not None]
+    for i, c in enumerate(live):
+        if progress:
+            progress(f"scene {spec.describe()}: candidate {i + 1} of {len(live)}, "
+                     f"{c.label}")
+        bf = _file(choose.export_spec(c.variant, lo, hi))
+        flips = {}
+        for n in ns:
+            d = c.variant.delivery
+            if d is not None and d.mode == "literal" and abs(d.n - n) > 1e-9:
+                continue                    # a literal serves its own n alone
+            img = scene.render(bf, sc, {"n": n} if _has_n(bf) else None)
+            flips[n] = flip_of(refs[n], img, stat)
+        c.extra["scene_flip"] = {f"{n:g}": v for n, v in flips.items()}
+        worst = max(flips, key=flips.get) if flips else None
+        c.max_error = flips[worst] if worst is not None else None
+        c.worst_n = worst
+
+
+def _has_n(bf) -> bool:
+    return any(p.name == "n" for p in bf.parameters)
