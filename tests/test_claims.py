@@ -13,13 +13,15 @@ from viewhelpers import BRDFS
 IDS = ["cubic_max_rel_error_n1_256", "schlick_ratio"] + [
     f"tail_band_{b}_{r}" for b in ("042_050", "037_042", "027_037")
     for r in ("exact", "approx")]
+SCENE_IDS = ["gg_lit_view_flip_n25", "gg_furnace_energy_n100"]
 
 
 
 
 @pytest.fixture(scope="module")
 def rows(backend):
-    return {r["id"]: r for r in claims.compute(measure.source(str(BRDFS), backend))}
+    return {r["id"]: r for r in claims.compute(measure.source(str(BRDFS), backend),
+                                               scene=False)}
 
 
 def test_schema(rows):
@@ -89,11 +91,25 @@ def test_tail_bands_match_a_direct_computation(rows, band, lo, hi, bound):
 def test_cli_table_and_json(capsys, backend):
     assert main(["paper", "--backend", backend, "--brdfs", str(BRDFS)]) == 0
     out = capsys.readouterr().out
-    for i in IDS:
+    for i in IDS + SCENE_IDS:
         assert i in out
     assert main(["paper", "--json", "--backend", backend, "--brdfs", str(BRDFS)]) == 0
     data = json.loads(capsys.readouterr().out)["claims"]
-    assert [d["id"] for d in data] == IDS
+    assert [d["id"] for d in data] == IDS + SCENE_IDS
     rc = main(["paper", "--brdfs", "/nonexistent", "--backend", backend])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1
+
+
+def test_the_lit_view_claims_judge_the_scene(gl_context):
+    """gg's tail reflects about twice pow's light at n = 100 (the furnace, against an
+    independent quadrature in tests/test_scene.py) and its lit image differs from
+    pow's far beyond the noise floor: neither claim holds, and the rows say why."""
+    rows = {r["id"]: r for r in claims.scene_rows(measure.source(str(BRDFS), "numpy"))}
+    assert list(rows) == SCENE_IDS
+    flip, energy = rows["gg_lit_view_flip_n25"], rows["gg_furnace_energy_n100"]
+    assert flip["measured_value"] > 5 * flip["noise_floor"] > 0 and not flip["holds"]
+    assert flip["paper_value"] == flip["noise_floor"] and "FLIP" in flip["definition"]
+    r = energy["ratios"]
+    assert 1.3 < r["25"] < r["100"] < r["256"] and 1.9 < r["100"] < 2.1
+    assert not energy["holds"] and energy["measured_value"] == r["100"]

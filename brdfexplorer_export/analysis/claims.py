@@ -26,13 +26,68 @@ def _claim(**kw) -> dict:
     return kw
 
 
-def compute(src: measure.Source) -> list[dict]:
+def compute(src: measure.Source, scene: bool = True) -> list[dict]:
     """The claims as a list of dicts (the JSON schema of `brdfx paper --json`); a pure
-    function of the files and the code, kept in the result cache."""
+    function of the files and the code, kept in the result cache. With scene, the
+    rows judged in the Lit Object view follow (scene_rows; each render cached)."""
     ident = src.identity()
-    if ident is None:
-        return _compute(src)
-    return cache.get_or_compute("claims", (ident,), lambda: _compute(src))
+    rows = _compute(src) if ident is None else cache.get_or_compute(
+        "claims", (ident,), lambda: _compute(src))
+    return rows + (scene_rows(src) if scene else [])
+
+
+# the scene of the lit-view claims: the paper's n, on a curved object under a sky
+SCENE = dict(object="torus", env="sky", size=256)
+SCENE_N = 25.0                  # Figures 5 and 6
+ENERGY_N = (25.0, 100.0, 256.0)
+ENERGY_TOLERANCE = 0.05         # "replaces pow": the same reflected energy within 5 %
+
+
+def scene_rows(src: measure.Source) -> list[dict]:
+    """The paper's "gg reproduces the highlight" (Figure 6, BRDF Explorer's lit views)
+    judged where a viewer judges it: FLIP of paper_combined's Lit Object image
+    against blinn_phong's (the same samples) beside the noise floor (blinn_phong
+    against itself under another sample scramble), and the furnace energy ratio."""
+    from .. import scene
+    from ..cli.scene import flip
+    pw, _ = src.file("blinn_phong")
+    gg, _ = src.file("paper_combined")
+    sc = scene.Scene(**SCENE)
+    ref = scene.render(pw, sc, {"n": SCENE_N})
+    test = scene.render(gg, sc, {"n": SCENE_N})
+    other = scene.render(pw, scene.Scene(**SCENE, scramble=1), {"n": SCENE_N})
+    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
+    mask = ref.mask
+    got = float(flip(ldr(ref), ldr(test), False)[mask].mean())
+    floor = float(flip(ldr(ref), ldr(other), False)[mask].mean())
+    ratios = {f"{n:g}": float(scene.albedo(gg, {"n": n})[0] / scene.albedo(pw, {"n": n})[0])
+              for n in ENERGY_N}
+    where = f"{sc.describe()}, n = {SCENE_N:g}"
+    return [
+        _claim(id="gg_lit_view_flip_n25", figure="Figure 6", unit="",
+               claim="gg reproduces the highlight as pow does (the paper's lit views in "
+                     "BRDF Explorer)",
+               comparison="<=", paper_value=floor, measured_value=got,
+               measured_float64=None, noise_floor=floor, holds=bool(got <= floor),
+               holds_float64=None,
+               definition=f"mean LDR-FLIP (NVIDIA's flip-evaluator) over the object of "
+                          f"paper_combined.brdf's Lit Object image against "
+                          f"blinn_phong.brdf's, both from BRDF Explorer's samples ({where}; "
+                          "Mesa); the paper value is the noise floor: blinn_phong against "
+                          "itself under another sample scramble. Holds when the lobes "
+                          "differ no more than two renders of the same lobe do",
+               files=["blinn_phong.brdf", "paper_combined.brdf"]),
+        _claim(id="gg_furnace_energy_n100", figure="Figure 6", unit="x",
+               claim="gg replaces pow: the same light is reflected (white furnace)",
+               comparison="~=", paper_value=1.0, measured_value=ratios["100"],
+               measured_float64=None, ratios=ratios,
+               holds=bool(abs(ratios["100"] - 1) <= ENERGY_TOLERANCE), holds_float64=None,
+               definition="furnace albedo of paper_combined.brdf over blinn_phong.brdf at "
+                          "normal view (the integral of max(f, 0) N.L, 16 x 4065 of BRDF "
+                          f"Explorer's samples, Mesa), at n = 100; holds within "
+                          f"{100 * ENERGY_TOLERANCE:g} %; also at n = "
+                          + ", ".join(f"{k}: {v:.2f}x" for k, v in ratios.items()),
+               files=["blinn_phong.brdf", "paper_combined.brdf"])]
 
 
 def _compute(src: measure.Source) -> list[dict]:
@@ -118,6 +173,8 @@ def _compute(src: measure.Source) -> list[dict]:
 def format_value(v, unit):
     if v is None:
         return "-"
+    if unit == "":          # a FLIP value
+        return f"{v:.4f}"
     return f"{v:.3f} {unit}" if unit == "%" else f"{v:.2f}{unit}"
 
 
@@ -132,7 +189,8 @@ def format_table(rows, src: measure.Source | None = None, brief: bool = False) -
     lines += [head, "-" * len(head)]
     for r in rows:
         u = r["unit"]
-        paper = f"{r['comparison']} {r['paper_value']:g}{' %' if u == '%' else u}"
+        paper = (f"{r['comparison']} {r['paper_value']:.4f}" if u == "" else
+                 f"{r['comparison']} {r['paper_value']:g}{' %' if u == '%' else u}")
         upto = r.get("largest_n_holding", "n/a")
         upto = "n/a" if upto == "n/a" else ("none" if upto is None else f"{upto:g}")
         lines.append(f"{r['id']:<30} {r['figure']:<9} {paper:>10} "
@@ -152,6 +210,12 @@ def format_table(rows, src: measure.Source | None = None, brief: bool = False) -
                      f"{r['cubic_max_rel_error']:.3f} %; smallest per-n ratio "
                      f"{r['min_ratio_per_n_float64']:.2f}x at n = "
                      f"{r['at_n_min_ratio']:g}")
+        if "ratios" in r:
+            extra = "energy ratio at n = " + ", ".join(f"{k}: {v:.2f}x"
+                                                       for k, v in r["ratios"].items())
+        if "noise_floor" in r:
+            extra = (f"FLIP {r['measured_value']:.4f} against a noise floor of "
+                     f"{r['noise_floor']:.4f} ({r['measured_value'] / r['noise_floor']:.0f}x)")
         if extra:
             lines.append(f"    measured: {extra}")
         lines.append(f"    definition: {r['definition']}")

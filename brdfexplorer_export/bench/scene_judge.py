@@ -79,9 +79,12 @@ def flip_of(ref: scene.Image, test: scene.Image, stat: str) -> float:
 
 
 def judge(candidates, lo: float, hi: float, spec: SceneSpec, stat: str = "p99",
-          size: int = 256, samples: int = scene.TOTAL_SAMPLES, progress=None) -> None:
+          size: int = 256, samples: int = scene.TOTAL_SAMPLES, max_flip=None,
+          progress=None) -> None:
     """Set each live candidate's max_error to its worst scene FLIP over scene_ns and
-    worst_n to where; extra["scene_flip"] holds every n's value."""
+    worst_n to where; extra["scene_flip"] holds each n's value. With max_flip, a
+    candidate over it at one n is not rendered at the others (it cannot win; its
+    error is then the FLIP where it failed, at least its worst)."""
     from ..cli.scene import flip  # noqa: F401  (FLIP missing: said before any render)
     if stat not in FLIP_STATS:
         raise BrdfxError(f"--flip-stat must be {' or '.join(FLIP_STATS)}, not {stat!r}")
@@ -106,6 +109,8 @@ def judge(candidates, lo: float, hi: float, spec: SceneSpec, stat: str = "p99",
                 continue                    # a literal serves its own n alone
             img = scene.render(bf, sc, {"n": n} if _has_n(bf) else None)
             flips[n] = flip_of(refs[n], img, stat)
+            if max_flip is not None and flips[n] > max_flip:
+                break
         c.extra["scene_flip"] = {f"{n:g}": v for n, v in flips.items()}
         worst = max(flips, key=flips.get) if flips else None
         c.max_error = flips[worst] if worst is not None else None

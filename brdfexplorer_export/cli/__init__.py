@@ -26,6 +26,7 @@ DEMO_STEPS = (("export", "demo_step", "demo_outputs"),
               ("analysis", "demo_figures", "figure_outputs"),
               ("analysis", "demo_claims", "claims_outputs"),
               ("view", "demo_step", "demo_outputs"),
+              ("scene", "demo_step", "demo_outputs"),
               ("bench", "demo_step", "demo_outputs"))
 
 # Each command's module and one-line help, so that `brdfx --help`, `--version` and any
@@ -120,6 +121,7 @@ def build_parser(argv=None, full: bool = True) -> argparse.ArgumentParser:
 
 DEMO_SAYS = {"export": "exporting the .brdf files", "demo_figures": "drawing the figures",
              "demo_claims": "checking the paper's claims", "view": "writing the web view",
+             "scene": "the Lit Object view: pow, the paper's lobe and the scene's choice",
              "bench": "the quick bench (timing on llvmpipe, counts, errors, stability)"}
 
 

@@ -251,3 +251,88 @@ def _compare_figure(ref, test, flip_map, files, sc, report, out, force) -> None:
 
 if __name__ == "__main__":   # pragma: no cover
     sys.exit("run as: brdfx scene|compare")
+
+
+# ------------------------------------------------------------------ the demo's scene
+DEMO_SCENE = dict(object="torus", env="sky", size=256)
+DEMO_N = (25.0, 100.0, 256.0)
+DEMO_MAX_FLIP = 0.02
+
+
+def demo_outputs(out_dir) -> list[str]:
+    import os
+    return [os.path.join(out_dir, "scene", "lit_object.png"),
+            os.path.join(out_dir, "scene", "lit_object.json")]
+
+
+def demo_step(out_dir, args, plan) -> list[str]:
+    """pow, the paper's combined lobe and the lobe the scene chooses (select --scene
+    over n 25 .. 256 on the first GPU compiler target, else opcount) on the torus
+    under the sky at n = 25, 100, 256, with FLIP maps against pow."""
+    import os
+    from .. import outputs, scene
+    from ..bench import choose, scene_judge, targets as targets_mod
+    from ..brdf import export
+    png, js = demo_outputs(out_dir)
+    plan.check(png, js)
+    brdfs = os.path.join(out_dir, "brdfs")
+    pw, gg = (load_file(os.path.join(brdfs, f)) for f in ("blinn_phong.brdf",
+                                                           "paper_combined.brdf"))
+    counted = [t for t in targets_mod.parse(None).names if t != "llvmpipe"]
+    target = counted[0] if counted else "opcount"
+    spec = scene_judge.SceneSpec("torus", "sky")
+    sel = choose.select(DEMO_N[0], DEMO_N[-1], targets=targets_mod.parse([target]),
+                        scene=(spec, DEMO_MAX_FLIP, "p99", 64, scene.TOTAL_SAMPLES),
+                        progress=None)
+    chosen = export.build(choose.export_spec(sel.winner.variant, DEMO_N[0], DEMO_N[-1])) \
+        if sel.winner else None
+    sc = scene.Scene(**DEMO_SCENE)
+    rows, report = [], {"scene": sc.describe(), "selection": {
+        "winner": sel.winner.variant.id if sel.winner else None, "target": target,
+        "max_flip": DEMO_MAX_FLIP, "flip_stat": "p99", "n_range": [DEMO_N[0], DEMO_N[-1]],
+        "judged_at": "64 x 64"}, "rows": []}
+    files = [("blinn_phong.brdf (pow)", pw), ("paper_combined.brdf", gg)]
+    if chosen is not None:
+        files.append((f"{sel.winner.label} (chosen)", chosen))
+    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
+    for n in DEMO_N:
+        imgs = [scene.render(bf, sc, {"n": n} if any(p.name == "n" for p in bf.parameters)
+                             else None) for _, bf in files]
+        maps = [flip(ldr(imgs[0]), ldr(i), False) for i in imgs[1:]]
+        stats = [_stats(m, imgs[0].mask) for m in maps]
+        rows.append((n, imgs, maps, stats))
+        report["rows"].append({"n": n, "flip": {name: st for (name, _), st in
+                                                zip(files[1:], stats)}})
+    _demo_figure(rows, files, sc, png, plan)
+    plan.write(js, outputs.to_json(report))
+    lines = [f"Lit Object view ({sc.describe()}): {png}"]
+    for n, _, _, stats in rows:
+        lines.append(f"  n = {n:g}: FLIP p99 against pow: " + ", ".join(
+            f"{name.split(' ')[0]} {st['p99']:.3f}" for (name, _), st in zip(files[1:], stats)))
+    if sel.winner is None:
+        lines.append(f"  no candidate within FLIP p99 {DEMO_MAX_FLIP:g}: {sel.failure()}")
+    return lines
+
+
+def _demo_figure(rows, files, sc, out, plan) -> None:
+    import matplotlib.pyplot as plt
+    from ..views import plots
+    cols = len(files) + len(files) - 1
+    fig, axes = plt.subplots(len(rows), cols, figsize=(3.1 * cols, 3.3 * len(rows)),
+                             squeeze=False)
+    for r, (n, imgs, maps, stats) in enumerate(rows):
+        for c, ((name, _), img) in enumerate(zip(files, imgs)):
+            axes[r, c].imshow(img.display())
+            axes[r, c].set_title(f"{name}, n = {n:g}", fontsize=8)
+        for k, (m, st) in enumerate(zip(maps, stats)):
+            ax = axes[r, len(files) + k]
+            ax.imshow(m, cmap="magma", vmin=0, vmax=1)
+            ax.set_title(f"FLIP {files[k + 1][0].split(' ')[0]} vs pow\nmean "
+                         f"{st['mean']:.3f}, p99 {st['p99']:.3f}", fontsize=8)
+    for ax in axes.reshape(-1):
+        ax.axis("off")
+    fig.suptitle(f"BRDF Explorer's Lit Object view, headless: {sc.describe()} (FLIP: "
+                 "magma, 0 .. 1)", fontsize=10)
+    fig.tight_layout()
+    plan.check(out)
+    plots.save(fig, out, plan.force)
