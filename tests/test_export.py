@@ -132,9 +132,17 @@ def test_demo_writes_what_it_promises_and_its_summary_is_the_json(tmp_path):
     promised = ([out / "brdfs" / s.filename for s in export.standard_specs()]
                 + [out / "figures" / f"{n}.png" for n in figures.NAMES]
                 + [out / "bench" / n for n in report.OUTPUTS]
-                + [out / "paper_claims.txt", out / "paper_claims.json"])
+                + [out / "paper_claims.txt", out / "paper_claims.json"]
+                + [out / "scene" / "lit_object.png", out / "scene" / "lit_object.json"])
     missing = [str(p) for p in promised if not p.is_file() or p.stat().st_size == 0]
     assert not missing, missing
+    lit = json.loads((out / "scene" / "lit_object.json").read_text())
+    assert [r["n"] for r in lit["rows"]] == [25.0, 100.0, 256.0]
+    chosen = lit["selection"]["winner"]
+    for row in lit["rows"]:      # the paper's glow is seen; the scene's choice is not
+        assert row["flip"]["paper_combined.brdf"]["p99"] > lit["selection"]["max_flip"]
+        if chosen:
+            assert row["flip"][f"{chosen} (chosen)"]["p99"] <= 2 * lit["selection"]["max_flip"]
     for s in export.standard_specs():          # the exported files are the committed ones
         assert (out / "brdfs" / s.filename).read_text() == (BRDFS / s.filename).read_text()
     claims = json.loads((out / "paper_claims.json").read_text())["claims"]
@@ -167,5 +175,5 @@ def test_demo_writes_what_it_promises_and_its_summary_is_the_json(tmp_path):
     assert all(c["vs_pow"] == 1.0 for c in pow_["costs"].values())
     assert not [ln for ln in tail if ln.startswith("blinn_phong ") and "1.00" not in ln]
     # it says what it is doing from the start, and its elapsed time at the end
-    assert r.stderr.splitlines()[0].endswith(f"brdfx demo: 5 steps into {out}")
+    assert r.stderr.splitlines()[0].endswith(f"brdfx demo: 6 steps into {out}")
     assert re.search(r"brdfx demo: done in \d+ s$", r.stderr.strip().splitlines()[-1])

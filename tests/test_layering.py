@@ -82,11 +82,12 @@ def test_every_folder_is_a_package():
 # room before it. version and errors are read by all; lobes is the registry's maths;
 # outputs the one write policy; brdf the .brdf format (files, parameters, BRDF
 # Explorer's frame, the exporter); glsl the evaluator and printers; backends the doors
-# to compilers (NumPy evaluator, GL, GPU ISA); analysis what is measured (variants,
+# to compilers (NumPy evaluator, GL, GPU ISA); scene BRDF Explorer's Lit Object view
+# rendered through the GL door, with FLIP; analysis what is measured (variants,
 # accuracy, stability, checks); views what is drawn; bench cost, targets and selection;
 # cli argparse and printing. The package facade (__init__, __main__) sits on top.
-ORDER = ("version", "errors", "cache", "parallel", "lobes", "outputs", "brdf", "glsl", "backends", "analysis",
-         "views", "bench", "cli", "(facade)")
+ORDER = ("version", "errors", "cache", "parallel", "lobes", "outputs", "brdf", "glsl", "backends",
+         "scene", "analysis", "views", "bench", "cli", "(facade)")
 
 
 def room(module: str) -> str:

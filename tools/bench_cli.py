@@ -62,8 +62,8 @@ def machine_speed() -> float:
     return time.perf_counter() - t0
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def main(commands=COMMANDS, doc: str = __doc__) -> int:
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--only", action="append", default=[], metavar="NAME",
                     help="run only the commands whose name contains NAME (repeatable)")
     ap.add_argument("--runs", type=int, default=1, help="runs of each (default 1)")
@@ -88,7 +88,7 @@ def main() -> int:
     print(f"{'command':42s} {'cold s':>8s} {'target':>7s} {'warm s':>8s} {'target':>7s}  "
           "cache (cold; warm)")
     failed = 0
-    for name, argv, cold_t, warm_t in COMMANDS:
+    for name, argv, cold_t, warm_t in commands:
         if args.only and not any(o in name for o in args.only):
             continue
         cold = warm = None

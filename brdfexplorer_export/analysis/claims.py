@@ -49,14 +49,13 @@ def scene_rows(src: measure.Source) -> list[dict]:
     against blinn_phong's (the same samples) beside the noise floor (blinn_phong
     against itself under another sample scramble), and the furnace energy ratio."""
     from .. import scene
-    from ..cli.scene import flip
+    from ..scene.flip import flip, ldr
     pw, _ = src.file("blinn_phong")
     gg, _ = src.file("paper_combined")
     sc = scene.Scene(**SCENE)
     ref = scene.render(pw, sc, {"n": SCENE_N})
     test = scene.render(gg, sc, {"n": SCENE_N})
     other = scene.render(pw, scene.Scene(**SCENE, scramble=1), {"n": SCENE_N})
-    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
     mask = ref.mask
     got = float(flip(ldr(ref), ldr(test), False)[mask].mean())
     floor = float(flip(ldr(ref), ldr(other), False)[mask].mean())

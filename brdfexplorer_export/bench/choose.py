@@ -417,7 +417,8 @@ def select(lo: float, hi: float, *, targets: targets_mod.Targets | None = None,
             stage(f"rendering {spec.describe()} at n = "
                   f"{', '.join(f'{n:g}' for n in scene_judge.scene_ns(lo, hi))} "
                   f"({size} x {size}, {samples} samples): pow and {len(live)} candidates")
-        scene_judge.judge(cands, lo, hi, spec, stat, size, samples, tolerance, progress)
+        scene_judge.judge(cands, lo, hi, spec, export_spec, stat, size, samples, tolerance,
+                          progress)
     can_win = [c for c in live if c.max_error is not None and c.max_error <= tolerance]
     if stage:
         stage(f"costing {len(can_win)} of {len(live)} candidates (the others fail the "

@@ -19,6 +19,7 @@ import numpy as np
 from .. import lobes, scene
 from ..brdf import export
 from ..errors import BrdfxError
+from ..scene.flip import flip, ldr
 
 FLIP_STATS = ("mean", "p99")
 SCENE_N = 3            # sampled n: the range's ends and its geometric middle
@@ -70,22 +71,20 @@ def _pow_file(lo: float, hi: float):
 
 
 def flip_of(ref: scene.Image, test: scene.Image, stat: str) -> float:
-    from ..cli.scene import flip     # FLIP's one door (flip-evaluator)
-    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
     err = flip(ldr(ref), ldr(test), False)
     mask = ref.mask | test.mask
     v = err[mask] if mask.any() else err.reshape(-1)
     return float(v.mean() if stat == "mean" else np.quantile(v, 0.99))
 
 
-def judge(candidates, lo: float, hi: float, spec: SceneSpec, stat: str = "p99",
+def judge(candidates, lo: float, hi: float, spec: SceneSpec, export_spec, stat: str = "p99",
           size: int = 256, samples: int = scene.TOTAL_SAMPLES, max_flip=None,
           progress=None) -> None:
     """Set each live candidate's max_error to its worst scene FLIP over scene_ns and
-    worst_n to where; extra["scene_flip"] holds each n's value. With max_flip, a
+    worst_n to where; extra["scene_flip"] holds each n's value. export_spec(variant,
+    lo, hi) is the ExportSpec of a candidate's file (choose.export_spec). With max_flip, a
     candidate over it at one n is not rendered at the others (it cannot win; its
     error is then the FLIP where it failed, at least its worst)."""
-    from ..cli.scene import flip  # noqa: F401  (FLIP missing: said before any render)
     if stat not in FLIP_STATS:
         raise BrdfxError(f"--flip-stat must be {' or '.join(FLIP_STATS)}, not {stat!r}")
     sc = scene.Scene(object=spec.object, env=spec.env, light=spec.light, size=size,
@@ -95,13 +94,12 @@ def judge(candidates, lo: float, hi: float, spec: SceneSpec, stat: str = "p99",
     refs = {}
     for n in ns:
         refs[n] = scene.render(ref_file, sc, {"n": n} if _has_n(ref_file) else None)
-    from ..bench import choose
     live = [c for c in candidates if c.variant is not None]
     for i, c in enumerate(live):
         if progress:
             progress(f"scene {spec.describe()}: candidate {i + 1} of {len(live)}, "
                      f"{c.label}")
-        bf = _file(choose.export_spec(c.variant, lo, hi))
+        bf = _file(export_spec(c.variant, lo, hi))
         flips = {}
         for n in ns:
             d = c.variant.delivery

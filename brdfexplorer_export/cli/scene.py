@@ -10,6 +10,7 @@ import numpy as np
 from ..brdf import params as P
 from ..brdf.file import load_file
 from ..errors import BrdfxError
+from ..scene.flip import flip, ldr, stats
 from .common import (EXPOSURE, GAMMA, Progress, add_force, add_json, add_param, angle,
                      number, param_assignments, write_json)
 
@@ -152,26 +153,6 @@ def run_scene(args) -> int:
     return 0
 
 
-def _stats(flip_map, mask) -> dict:
-    v = flip_map[mask] if mask.any() else flip_map.reshape(-1)
-    return {"mean": float(v.mean()), "p95": float(np.quantile(v, 0.95)),
-            "p99": float(np.quantile(v, 0.99)), "max": float(v.max())}
-
-
-def flip(ref, test, hdr: bool) -> np.ndarray:
-    """The FLIP error map of two images (HDR: linear; LDR: displayed, in [0, 1])."""
-    try:
-        import flip_evaluator
-    except ImportError:
-        raise BrdfxError("FLIP needs NVIDIA's flip-evaluator (pip install flip-evaluator, "
-                         "or the extra .[scene])") from None
-    err, _, _ = flip_evaluator.evaluate(np.ascontiguousarray(ref, np.float32),
-                                        np.ascontiguousarray(test, np.float32),
-                                        "HDR" if hdr else "LDR", inputsRGB=not hdr,
-                                        applyMagma=False)
-    return np.asarray(err, np.float64).reshape(ref.shape[:2])
-
-
 def run_compare(args) -> int:
     from .. import scene
     out = _check_output(args, "compare.png")
@@ -182,15 +163,14 @@ def run_compare(args) -> int:
     ref, test = (scene.render(bf, sc, s, progress) for bf, s in zip(files, settings))
     floor = scene.render(files[0], _scene(args, scramble=1), settings[0], progress)
     progress.stage("FLIP")
-    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
     maps = {"ldr": flip(ldr(ref), ldr(test), False),
             "hdr": flip(ref.shown_linear(), test.shown_linear(), True)}
     noise = flip(ldr(ref), ldr(floor), False)
     mask = ref.mask | test.mask
     energy = [scene.albedo(bf, s) for bf, s in zip(files, settings)]
     report = {"scene": sc.describe(), "ref": files[0].path, "test": files[1].path,
-              "flip": _stats(maps["ldr"], mask), "hdr_flip": _stats(maps["hdr"], mask),
-              "noise_floor": _stats(noise, mask),
+              "flip": stats(maps["ldr"], mask), "hdr_flip": stats(maps["hdr"], mask),
+              "noise_floor": stats(noise, mask),
               "energy": {"ref": float(np.mean(energy[0])), "test": float(np.mean(energy[1])),
                          "ratio": float(np.mean(energy[1]) / np.mean(energy[0]))
                          if np.mean(energy[0]) > 0 else None},
@@ -294,21 +274,21 @@ def demo_step(out_dir, args, plan) -> list[str]:
     files = [("blinn_phong.brdf (pow)", pw), ("paper_combined.brdf", gg)]
     if chosen is not None:
         files.append((f"{sel.winner.label} (chosen)", chosen))
-    ldr = lambda img: img.display().astype(np.float32) / 255.0   # noqa: E731
     for n in DEMO_N:
         imgs = [scene.render(bf, sc, {"n": n} if any(p.name == "n" for p in bf.parameters)
                              else None) for _, bf in files]
         maps = [flip(ldr(imgs[0]), ldr(i), False) for i in imgs[1:]]
-        stats = [_stats(m, imgs[0].mask) for m in maps]
-        rows.append((n, imgs, maps, stats))
+        figures = [stats(m, imgs[0].mask) for m in maps]
+        rows.append((n, imgs, maps, figures))
         report["rows"].append({"n": n, "flip": {name: st for (name, _), st in
-                                                zip(files[1:], stats)}})
+                                                zip(files[1:], figures)}})
     _demo_figure(rows, files, sc, png, plan)
     plan.write(js, outputs.to_json(report))
     lines = [f"Lit Object view ({sc.describe()}): {png}"]
-    for n, _, _, stats in rows:
+    for n, _, _, figures in rows:
         lines.append(f"  n = {n:g}: FLIP p99 against pow: " + ", ".join(
-            f"{name.split(' ')[0]} {st['p99']:.3f}" for (name, _), st in zip(files[1:], stats)))
+            f"{name.split(' ')[0]} {st['p99']:.3f}" for (name, _), st in zip(files[1:],
+                                                                             figures)))
     if sel.winner is None:
         lines.append(f"  no candidate within FLIP p99 {DEMO_MAX_FLIP:g}: {sel.failure()}")
     return lines
