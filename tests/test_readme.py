@@ -44,6 +44,9 @@ SLOW = {
     "candidate's file through RADV; tests/test_fit.py runs fit and these counts",
     "brdfx fit --target sm_90 --n-range 16 1000 --quick": "every candidate's file "
     "through NVRTC and ptxas; tests/test_fit.py runs fit (opcount, as README's too)",
+    "brdfx select --n-range 16 256 --scene torus:sky --max-flip 0.02 --target gfx1100":
+    "every candidate rendered at 256 x 256; tests/test_scene.py runs select --scene at "
+    "32 x 32 and checks its winner",
 }
 _SYNOPSIS = re.compile(r"[\[\]|{}]|\.\.\.|(?<![\w.-])[A-Z][A-Z_0-9]*(?![\w])")
 _EXIT = re.compile(r"\A[^.;`]{0,60}?\(?exits? (?:status )?(\d+)")
@@ -96,8 +99,8 @@ def _quick(argv):
     only_auto = argv[0] == "export" and "--auto" not in argv    # export's --quick is --auto's
     if "--quick" in opts and "--quick" not in argv and not only_auto:
         argv = argv + ["--quick"]
-    if "--samples" in opts and "--samples" not in argv:
-        argv = argv + ["--samples", "hemisphere:64"]
+    if "--samples" in opts and "--samples" not in argv:   # eval's directions, a scene's
+        argv = argv + ["--samples", "hemisphere:64" if argv[0] == "eval" else "256"]
     return argv
 
 

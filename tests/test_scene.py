@@ -24,7 +24,7 @@ def brdfx(*args, **kw):
                           env={**os.environ, "PYTHONPATH": ROOT}, **kw)
 
 
-def furnace_quadrature(path, params=None) -> float:
+def furnace_quadrature(path, params=None, peak: list | None = None) -> float:
     """The integral of max(f, 0) N.L over the sphere of directions with V = N = z, by
     Gauss-Legendre in theta (fine near the peak) and the midpoint rule in phi, on the
     NumPy evaluator in float64: independent of the renderer's sampling."""
@@ -42,6 +42,8 @@ def furnace_quadrature(path, params=None) -> float:
     L = np.stack([np.sin(T) * np.cos(Ph), np.sin(T) * np.sin(Ph), np.cos(T)], -1)
     f = brdf.evaluate(L, np.array([0.0, 0.0, 1.0]), params=params, precision="float64")
     g = np.maximum(f[..., 0], 0) * np.cos(T) * np.sin(T)
+    if peak is not None:          # the largest max(f, 0) N.L: how narrow the lobe is
+        peak.append(float(np.max(np.maximum(f[..., 0], 0) * np.cos(T))))
     return float((g * wt[:, None]).sum() * (2 * np.pi / nphi))
 
 
@@ -207,10 +209,13 @@ def test_select_with_the_scene_as_the_tolerance(tmp_path, gl_context):
     """The winner's FLIP against pow is within --max-flip at every sampled n, the
     answer is the same run after run (from a fresh cache and from a warm one), and
     the paper's combined lobe is refused: its tail's glow is visible."""
+    from brdfexplorer_export.bench import targets
+    counted = [t for t in ("gfx1100", "sm_90") if t in targets.parse(None).names]
     args = ("select", "--n-range", "16", "256", "--scene", "sphere:furnace",
-            "--max-flip", "0.05", "--target", "opcount", "--scene-size", "32", "--json")
+            "--max-flip", "0.05", "--target", "opcount",
+            *(w for t in counted for w in ("--target", t)), "--scene-size", "32", "--json")
     answers = []
-    for k in range(3):
+    for k in range(5):
         env = {"BRDFX_CACHE_DIR": str(tmp_path / ("c0" if k else "fresh"))}
         r = subprocess.run([sys.executable, "-m", "brdfexplorer_export", *args],
                            capture_output=True, text=True,
@@ -218,7 +223,9 @@ def test_select_with_the_scene_as_the_tolerance(tmp_path, gl_context):
         assert r.returncode == 0, r.stderr[-2000:]
         answers.append(json.loads(r.stdout))
     assert len({a["winner"] for a in answers}) == 1
+    assert len({json.dumps(a["candidates"]) for a in answers}) == 1   # every figure too
     a = answers[0]
+    assert set(a["targets"]) == {"opcount", *counted}
     assert a["metric"] == "scene_flip_p99" and a["winner"]
     win = next(c for c in a["candidates"] if c["id"] == a["winner"])
     assert set(win["scene_flip"]) == {"16", "64", "256"}
@@ -236,3 +243,43 @@ def test_scene_options_of_select_are_checked(tmp_path):
         r = brdfx("select", "--target", "opcount", *args, cwd=str(tmp_path))
         assert r.returncode == 2 and words in r.stderr and r.stderr.count("\n") == 1, \
             (args, r.stderr)
+
+
+def reference_files():
+    folder = os.environ.get("BRDFX_REFERENCE_BRDFS")
+    if not folder:
+        return []
+    import glob
+    return sorted(glob.glob(os.path.join(folder, "*.brdf")))
+
+
+@pytest.mark.skipif(not reference_files(), reason="BRDF Explorer's shipped files not "
+                    "here (BRDFX_REFERENCE_BRDFS)")
+@pytest.mark.parametrize("sampling", scene.SAMPLINGS)
+def test_brdf_explorers_files_in_the_furnace(sampling, gl_context):
+    """Each of BRDF Explorer's analytic files the evaluator reads: the furnace centre
+    within one level of the quadrature. Left out, with the reason: files the evaluator
+    cannot read, and lobes too sharp for 4065 samples, where two sample scrambles
+    already differ by more than a level (BRDF Explorer's own estimate is as
+    noisy there)."""
+    bad = []
+    level = lambda x: 255 * max(float(x), 0.0) ** (1 / 2.2)   # noqa: E731
+    for path in reference_files():
+        try:
+            exact = furnace_quadrature(path)
+            bf = load_file(path)
+        except Exception as exc:      # measured data, an unsupported feature: not ours
+            print(f"{os.path.basename(path)}: left out ({str(exc).splitlines()[0]})")
+            continue
+        img = scene.render(bf, scene.Scene(size=16, sampling=sampling))
+        other = scene.render(bf, scene.Scene(size=16, sampling=sampling, scramble=1))
+        noise = abs(level(img.centre()[0]) - level(other.centre()[0]))
+        if noise > 1.0:
+            print(f"{os.path.basename(path)}: left out (two scrambles differ by "
+                  f"{noise:.2f} levels)")
+            continue
+        shown = level(img.centre()[0])
+        want = level(exact)
+        if abs(shown - want) >= 1.0 and exact < 1.0:
+            bad.append((os.path.basename(path), round(shown, 1), round(want, 1)))
+    assert not bad, bad

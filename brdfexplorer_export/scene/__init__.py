@@ -90,16 +90,8 @@ def render(bf, scene: Scene, params=None, progress=None) -> Image:
     pure function of the file's text, the scene, the code and Mesa, kept in the
     result cache."""
     from .. import cache
-    from ..backends import gl, identity
     gbuf = objects.gbuffer(scene.object, scene.size)
-    info = gl.context().info
-    parts = (bf.uniform_declarations() + bf.shader, sorted((params or {}).items()),
-             dataclasses.astuple(scene), objects.identity(scene.object),
-             env.identity(scene.env),
-             info.get("GL_RENDERER"), info.get("GL_VERSION"),
-             identity.loaded(("libgallium", "_dri.so", "libLLVM")),
-             identity.environment(identity.GL_PREFIXES))
-    linear, bad = cache.get_or_compute("scene", parts, lambda: _shaded(
+    linear, bad = cache.get_or_compute("scene", _parts(bf, scene, params), lambda: _shaded(
         bf, gbuf, scene, params, progress))
     out = np.zeros((scene.size, scene.size, 3))
     out[gbuf.mask] = linear
@@ -110,6 +102,19 @@ def render(bf, scene: Scene, params=None, progress=None) -> Image:
     return Image(scene, out, gbuf.mask, background, bad)
 
 
+def _parts(bf, scene: Scene, params) -> tuple:
+    """What an image depends on: the file's text as inserted, the settings, the scene,
+    the object's and environment's identity, and Mesa (its renderer, its driver's
+    files, the variables that steer it)."""
+    from ..backends import gl, identity
+    info = gl.context().info
+    return (bf.uniform_declarations() + bf.shader, sorted((params or {}).items()),
+            dataclasses.astuple(scene), objects.identity(scene.object),
+            env.identity(scene.env), info.get("GL_RENDERER"), info.get("GL_VERSION"),
+            identity.loaded(("libgallium", "_dri.so", "libLLVM")),
+            identity.environment(identity.GL_PREFIXES))
+
+
 def _shaded(bf, gbuf, scene, params, progress):
     linear, bad = shader.shade(bf, gbuf, scene, params, progress)
     return linear.astype(np.float32), bad
@@ -118,7 +123,9 @@ def _shaded(bf, gbuf, scene, params, progress):
 def albedo(bf, params=None, samples: int = 16 * TOTAL_SAMPLES) -> np.ndarray:
     """The furnace albedo at normal view, integral of max(f, 0) N.L over the sphere of
     directions with V = N: what one pixel facing the camera shows under the furnace."""
+    from .. import cache
     gbuf = objects.GBuffer(np.ones((1, 1), bool), np.array([[0.0, 0.0, 1.0]], np.float32),
                            np.array([[0, 0]], np.int32))
-    linear, _ = shader.shade(bf, gbuf, Scene(samples=samples, size=1), params)
-    return linear[0]
+    sc = Scene(samples=samples, size=1)
+    return cache.get_or_compute("albedo", _parts(bf, sc, params),
+                                lambda: shader.shade(bf, gbuf, sc, params)[0][0])
