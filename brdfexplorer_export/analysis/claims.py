@@ -53,8 +53,7 @@ def scene_rows(src: measure.Source) -> list[dict]:
     pw, _ = src.file("blinn_phong")
     gg, _ = src.file("paper_combined")
     sc = scene.Scene(**SCENE)
-    ref = scene.render(pw, sc, {"n": SCENE_N})
-    test = scene.render(gg, sc, {"n": SCENE_N})
+    ref, test = scene.render_many([pw, gg], sc, [{"n": SCENE_N}] * 2)
     other = scene.render(pw, scene.Scene(**SCENE, scramble=1), {"n": SCENE_N})
     mask = ref.mask
     got = float(flip(ldr(ref), ldr(test), False)[mask].mean())

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import lobes, scene
+from .. import cache, lobes, scene
 from ..brdf import export
 from ..errors import BrdfxError
 from ..scene.flip import flip, ldr
@@ -90,29 +90,55 @@ def judge(candidates, lo: float, hi: float, spec: SceneSpec, export_spec, stat: 
     sc = scene.Scene(object=spec.object, env=spec.env, light=spec.light, size=size,
                      samples=samples)
     ref_file = _pow_file(lo, hi)
-    ns = scene_ns(lo, hi)
-    refs = {}
-    for n in ns:
-        refs[n] = scene.render(ref_file, sc, {"n": n} if _has_n(ref_file) else None)
     live = [c for c in candidates if c.variant is not None]
-    for i, c in enumerate(live):
+    files = {id(c): _file(export_spec(c.variant, lo, hi)) for c in live}
+    flips = {id(c): {} for c in live}
+    failed = set()
+    for n in scene_ns(lo, hi):
+        # pow and every candidate still in the running, in one pass: shared samples
+        batch = [c for c in live if id(c) not in failed and _serves(c, n)]
         if progress:
-            progress(f"scene {spec.describe()}: candidate {i + 1} of {len(live)}, "
-                     f"{c.label}")
-        bf = _file(export_spec(c.variant, lo, hi))
-        flips = {}
-        for n in ns:
-            d = c.variant.delivery
-            if d is not None and d.mode == "literal" and abs(d.n - n) > 1e-9:
-                continue                    # a literal serves its own n alone
-            img = scene.render(bf, sc, {"n": n} if _has_n(bf) else None)
-            flips[n] = flip_of(refs[n], img, stat)
-            if max_flip is not None and flips[n] > max_flip:
-                break
-        c.extra["scene_flip"] = {f"{n:g}": v for n, v in flips.items()}
-        worst = max(flips, key=flips.get) if flips else None
-        c.max_error = flips[worst] if worst is not None else None
+            progress(f"scene {spec.describe()} at n = {n:g}: pow and {len(batch)} "
+                     "candidates in one pass")
+        setting = (lambda bf: {"n": n} if _has_n(bf) else None)   # noqa: E731
+        ref_key = scene.key(ref_file, sc, setting(ref_file))
+        keys = {id(c): (ref_key, scene.key(files[id(c)], sc, setting(files[id(c)])),
+                        stat, flip_version()) for c in batch}
+        store = cache.store()
+        for c in batch:                # a FLIP is a pure function of its two images
+            hit = store.get("scene-flip", keys[id(c)])
+            if hit is not None:
+                flips[id(c)][n] = hit
+        todo = [c for c in batch if n not in flips[id(c)]]
+        if todo:
+            bfs = [ref_file] + [files[id(c)] for c in todo]
+            imgs = scene.render_many(bfs, sc, [setting(bf) for bf in bfs])
+            for c, img in zip(todo, imgs[1:]):
+                flips[id(c)][n] = flip_of(imgs[0], img, stat)
+                store.put("scene-flip", keys[id(c)], flips[id(c)][n])
+        for c in batch:
+            if max_flip is not None and flips[id(c)][n] > max_flip:
+                failed.add(id(c))     # it cannot win: not rendered at the other n
+    for c in live:
+        got = flips[id(c)]
+        c.extra["scene_flip"] = {f"{n:g}": v for n, v in got.items()}
+        worst = max(got, key=got.get) if got else None
+        c.max_error = got[worst] if worst is not None else None
         c.worst_n = worst
+
+
+def flip_version() -> str:
+    from importlib import metadata
+    try:
+        return "flip-evaluator " + metadata.version("flip-evaluator")
+    except metadata.PackageNotFoundError:
+        return "flip-evaluator ?"
+
+
+def _serves(c, n: float) -> bool:
+    """A literal candidate serves its own n alone."""
+    d = c.variant.delivery
+    return not (d is not None and d.mode == "literal" and abs(d.n - n) > 1e-9)
 
 
 def _has_n(bf) -> bool:

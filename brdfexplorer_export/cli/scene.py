@@ -123,9 +123,8 @@ def run_scene(args) -> int:
     progress = Progress()
     sc = _scene(args)
     images, rows = [], []
-    for bf, s in zip(files, settings):
-        progress.stage(f"rendering {bf.path}: {sc.describe()}")
-        img = scene.render(bf, sc, s, progress)
+    progress.stage(f"rendering {len(files)} file{'s' * (len(files) > 1)}: {sc.describe()}")
+    for bf, s, img in zip(files, settings, scene.render_many(files, sc, settings, progress)):
         images.append(img)
         inside = img.linear[img.mask]
         rows.append({"file": bf.path, "params": s, "linear_mean": inside.mean(0).tolist(),
@@ -160,7 +159,7 @@ def run_compare(args) -> int:
     progress = Progress()
     sc = _scene(args)
     progress.stage(f"rendering {len(files)} files and the noise floor: {sc.describe()}")
-    ref, test = (scene.render(bf, sc, s, progress) for bf, s in zip(files, settings))
+    ref, test = scene.render_many(files, sc, settings, progress)   # the same samples
     floor = scene.render(files[0], _scene(args, scramble=1), settings[0], progress)
     progress.stage("FLIP")
     maps = {"ldr": flip(ldr(ref), ldr(test), False),
@@ -275,8 +274,9 @@ def demo_step(out_dir, args, plan) -> list[str]:
     if chosen is not None:
         files.append((f"{sel.winner.label} (chosen)", chosen))
     for n in DEMO_N:
-        imgs = [scene.render(bf, sc, {"n": n} if any(p.name == "n" for p in bf.parameters)
-                             else None) for _, bf in files]
+        imgs = scene.render_many([bf for _, bf in files], sc,
+                                 [{"n": n} if any(p.name == "n" for p in bf.parameters)
+                                  else None for _, bf in files])
         maps = [flip(ldr(imgs[0]), ldr(i), False) for i in imgs[1:]]
         figures = [stats(m, imgs[0].mask) for m in maps]
         rows.append((n, imgs, maps, figures))

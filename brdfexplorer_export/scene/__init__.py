@@ -89,10 +89,34 @@ def render(bf, scene: Scene, params=None, progress=None) -> Image:
     """The Lit Object image of BrdfFile bf (its defaults, overridden by params): a
     pure function of the file's text, the scene, the code and Mesa, kept in the
     result cache."""
+    return render_many([bf], scene, [params], progress)[0]
+
+
+def render_many(bfs, scene: Scene, params=None, progress=None) -> list[Image]:
+    """render() of several files: those not in the result cache in one pass that shares
+    every sample direction and environment lookup (shader.shade_many); each image the
+    same as its own render()'s, bit for bit."""
     from .. import cache
+    params = list(params or [None] * len(bfs))
     gbuf = objects.gbuffer(scene.object, scene.size)
-    linear, bad = cache.get_or_compute("scene", _parts(bf, scene, params), lambda: _shaded(
-        bf, gbuf, scene, params, progress))
+    store = cache.store()
+    keys = [_parts(bf, scene, p) for bf, p in zip(bfs, params)]
+    got = [store.get("scene", k) for k in keys]
+    todo = [i for i, g in enumerate(got) if g is None]
+    # the same text with the same settings renders once
+    unique = list({cache.key("scene", keys[i]): i for i in todo}.values())
+    if unique:
+        shaded = shader.shade_many([bfs[i] for i in unique], gbuf, scene,
+                                   [params[i] for i in unique], progress)
+        for i, (linear, bad) in zip(unique, shaded):
+            value = (linear.astype(np.float32), bad)
+            store.put("scene", keys[i], value)
+        for i in todo:
+            got[i] = store.get("scene", keys[i])
+    return [_image(scene, gbuf, linear, bad) for linear, bad in got]
+
+
+def _image(scene: Scene, gbuf, linear, bad) -> Image:
     out = np.zeros((scene.size, scene.size, 3))
     out[gbuf.mask] = linear
     if scene.light == "directional":
@@ -100,6 +124,12 @@ def render(bf, scene: Scene, params=None, progress=None) -> Image:
     else:
         background = shader.background(scene.env, scene.size)
     return Image(scene, out, gbuf.mask, background, bad)
+
+
+def key(bf, scene: Scene, params=None) -> str:
+    """The result cache's key of an image (what it is a pure function of)."""
+    from .. import cache
+    return cache.key("scene", _parts(bf, scene, params))
 
 
 def _parts(bf, scene: Scene, params) -> tuple:
@@ -113,11 +143,6 @@ def _parts(bf, scene: Scene, params) -> tuple:
             env.identity(scene.env), info.get("GL_RENDERER"), info.get("GL_VERSION"),
             identity.loaded(("libgallium", "_dri.so", "libLLVM")),
             identity.environment(identity.GL_PREFIXES))
-
-
-def _shaded(bf, gbuf, scene, params, progress):
-    linear, bad = shader.shade(bf, gbuf, scene, params, progress)
-    return linear.astype(np.float32), bad
 
 
 def albedo(bf, params=None, samples: int = 16 * TOTAL_SAMPLES) -> np.ndarray:

@@ -128,8 +128,7 @@ void main()
     vec3 t = normalize(cross(up, n));
     vec3 b = cross(n, t);
     vec3 V = vec3(t.z, b.z, n.z);          // (0, 0, 1) in the tangent frame
-    vec3 sum = vec3(0.0);
-    float bad = 0.0;
+BRDFX_SUMS
 #if BRDFX_IBL
     uint s1 = brdfx_hash(uint(brdfx_p[2u * i]), uint(brdfx_p[2u * i + 1u]));
     if (brdfx_scramble != 0u)
@@ -157,40 +156,26 @@ void main()
         vec3 p = brdfx_cube_point(u, v);
         vec3 Le = normalize(p);
         vec3 L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
-        vec3 f = BRDF(L, V, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0));
-        if (!brdfx_finite(f)) {
-            bad += 1.0;
-            continue;
-        }
         float r2 = dot(p, p);
 #if BRDFX_TABLE
         vec3 env = brdfx_texel(u, v);
 #else
         vec3 env = brdfx_env(Le);
 #endif
-        vec3 value = env * max(f, vec3(0.0)) * max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2)))
-                     * weight;
-#if BRDFX_IMPORTANCE
-        value = min(value, vec3(50.0));    // BRDF Explorer clamps each sample at 50
-#endif
-        sum += value;
+        // shared by every file of the pass: the direction, its environment, its weight
+        vec3 light = env * (max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2))) * weight);
+BRDFX_EACH_SAMPLE
     }
 #else
     vec3 Le = brdfx_light;
     vec3 L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
-    vec3 f = BRDF(L, V, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0));
-    if (brdfx_finite(f))
-        sum = max(f, vec3(0.0)) * dot(Le, n);
-    else
-        bad = 1.0;
+BRDFX_EACH_LIGHT
     float done = 1.0;
 #endif
-    // summed over the passes; the samples run and those not finite, for the check
-    brdfx_out[6u * i] += sum.x;
-    brdfx_out[6u * i + 1u] += sum.y;
-    brdfx_out[6u * i + 2u] += sum.z;
-    brdfx_out[6u * i + 3u] += bad;
-    brdfx_out[6u * i + 4u] += done;
+    // summed over the passes: each file's colour and samples not finite, then the
+    // samples run (for the check that no loop was cut short)
+BRDFX_STORE
+    brdfx_out[BRDFX_STRIDE * i + BRDFX_STRIDE - 1u] += done;
 }
 """
 
@@ -202,21 +187,99 @@ _BATCH = 32768
 PASS = 64
 
 
-def source(bf, ibl: bool, env: str, table: bool = False,
-           importance: bool = False, face: int = 1) -> tuple[str, int]:
-    """(compute shader text, the line where the file's snippet starts): env a
-    built-in's name (its GLSL) unless table (the strip in a buffer)."""
+def renamed(bf, k: int):
+    """(uniform declarations, shader text, {parameter: uniform name}) of file number k
+    of a pass, every name it declares prefixed `b<k>_` (tokens of the evaluator's
+    tokenizer; built-in functions, gl_ names and what follows a `.` stay), so several
+    files live in one shader; None where the text cannot be renamed safely (a struct,
+    text the tokenizer refuses)."""
+    from ..glsl import tokens
+    from ..glsl.builtins import BUILTINS
+    from ..glsl.errors import GLSLError
+    try:
+        toks = tokens.tokenize(bf.shader)
+    except GLSLError:
+        return None
+    if any(t.kind == tokens.KEYWORD and t.text == "struct" for t in toks):
+        return None
+
+    def new(name):
+        return f"b{k}{'u' if name.startswith('_') else '_'}{name}"
+    out, last, prev = [], 0, None
+    for t in toks:
+        if t.kind == tokens.IDENT and not (prev is not None and prev.text == ".") \
+                and t.text not in BUILTINS and not t.text.startswith("gl_"):
+            out.append(bf.shader[last:t.pos] + new(t.text))
+            last = t.pos + len(t.text)
+        prev = t
+    out.append(bf.shader[last:])
+    names = {p.name: new(p.name) for p in bf.parameters}
+    decls = bf.uniform_declarations()
+    for p, name in names.items():
+        decls = decls.replace(f" {p};\n", f" {name};\n")
+    return decls, "".join(out), names
+
+
+def source(bfs, ibl: bool, env: str, table: bool = False, importance: bool = False,
+           face: int = 1, rename: bool = True):
+    """(compute shader text, the line where the first file's snippet starts, each
+    file's {parameter: uniform}) of one pass over the files (renamed, one shader), or
+    of one file as BRDF Explorer inserts it (rename=False); env a built-in's name (its
+    GLSL) unless table (the strip in a buffer)."""
     head = (f"#define BRDFX_IBL {int(ibl)}\n#define BRDFX_TABLE {int(table)}\n"
-            f"#define BRDFX_IMPORTANCE {int(importance)}\n")
+            f"#define BRDFX_IMPORTANCE {int(importance)}\n"
+            f"#define BRDFX_STRIDE {4 * len(bfs) + 1}u\n")
     head = _HEAD.replace("uniform uint brdfx_count;", head + "uniform uint brdfx_count;")
-    head += bf.uniform_declarations()
+    parts = []
+    for k, bf in enumerate(bfs):
+        got = renamed(bf, k) if rename else None
+        if got is None:
+            if len(bfs) > 1:
+                return None
+            got = (bf.uniform_declarations(), bf.shader, {p.name: p.name
+                                                          for p in bf.parameters})
+        parts.append(got)
+    calls = [("b%d_BRDF" % k) if rename else "BRDF" for k in range(len(bfs))]
+    args = "(L, V, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0))"
+    each = "".join(f"""        {{
+            vec3 f = {c}{args};
+            if (brdfx_finite(f)) {{
+                vec3 value = light * max(f, vec3(0.0));
+#if BRDFX_IMPORTANCE
+                value = min(value, vec3(50.0));    // BRDF Explorer clamps each sample at 50
+#endif
+                sum{k} += value;
+            }} else {{
+                bad{k} += 1.0;
+            }}
+        }}
+""" for k, c in enumerate(calls))
+    light = "".join(f"""    {{
+        vec3 f = {c}{args};
+        if (brdfx_finite(f)) sum{k} = max(f, vec3(0.0)) * dot(Le, n); else bad{k} = 1.0;
+    }}
+""" for k, c in enumerate(calls))
+    sums = "".join(f"    vec3 sum{k} = vec3(0.0);\n    float bad{k} = 0.0;\n"
+                   for k in range(len(bfs)))
+    store = "".join(f"    brdfx_out[BRDFX_STRIDE * i + {4 * k}u] += sum{k}.x;\n"
+                    f"    brdfx_out[BRDFX_STRIDE * i + {4 * k + 1}u] += sum{k}.y;\n"
+                    f"    brdfx_out[BRDFX_STRIDE * i + {4 * k + 2}u] += sum{k}.z;\n"
+                    f"    brdfx_out[BRDFX_STRIDE * i + {4 * k + 3}u] += bad{k};\n"
+                    for k in range(len(bfs)))
     step = ("        mid = (lo + hi) / 2;\n        if (hi - lo > 1) { if (brdfx_cdf[base + mid] "
             "<= x) lo = mid; else hi = mid; }\n")
     steps = (lambda n: step * max(1, math.ceil(math.log2(n))))   # noqa: E731
     tail = ("" if table else _ENV_GLSL[env]) + (
         _TAIL.replace("BRDFX_SEARCH_COLUMNS\n", steps(6 * face))
-        .replace("BRDFX_SEARCH_ROWS\n", steps(face)))
-    return head + bf.shader + tail, head.count("\n") + 1
+        .replace("BRDFX_SEARCH_ROWS\n", steps(face))
+        .replace("BRDFX_EACH_SAMPLE\n", each).replace("BRDFX_EACH_LIGHT\n", light)
+        .replace("BRDFX_SUMS\n", sums).replace("BRDFX_STORE\n", store))
+    text = head + parts[0][0]
+    first = text.count("\n") + 1
+    text += parts[0][1]
+    for decls, shader, _ in parts[1:]:
+        text += decls + shader
+    return text + tail, first, [names for _, _, names in parts]
 
 
 def light_direction(theta_deg: float, phi_deg: float) -> np.ndarray:
@@ -227,8 +290,19 @@ def light_direction(theta_deg: float, phi_deg: float) -> np.ndarray:
 def shade(bf, gbuf, scene, params=None, progress=None):
     """(count, 3) linear colours of the covered pixels, and how many samples were not
     finite."""
+    return shade_many([bf], gbuf, scene, [params], progress)[0]
+
+
+def shade_many(bfs, gbuf, scene, params=None, progress=None) -> list:
+    """shade() of several files in one pass: every sample direction, its environment
+    lookup and weight computed once and given to each file's BRDF (the files renamed
+    into one shader); one file alone runs its text as BRDF Explorer inserts it. Where
+    the files cannot share a shader (a name clash, a compile error), each runs alone,
+    so its errors name its own lines."""
     from ..glsl.program import check_work
-    check_work(bf)                      # Mesa cannot be stopped once it compiles
+    params = list(params or [None] * len(bfs))
+    for bf in bfs:
+        check_work(bf)                  # Mesa cannot be stopped once it compiles
     ibl = scene.light == "ibl"
     environment = envs.Environment(scene.env) if ibl else None
     tables = environment.tables() if ibl and scene.sampling == "importance" else None
@@ -238,41 +312,55 @@ def shade(bf, gbuf, scene, params=None, progress=None):
         extra.append(environment.strip())
     if tables is not None:
         extra += list(tables)
-    text, first = source(bf, ibl, scene.env, table, tables is not None,
-                         environment.face if environment else 1)
+    face = environment.face if environment else 1
+    got = source(bfs, ibl, scene.env, table, tables is not None, face,
+                 rename=len(bfs) > 1)
     ctx = gl.context()
-    prog = gl.compute_shader(ctx, text, "the Lit Object shader", bf, first)
-    uniforms = gl_program_uniforms(bf, params)
+    prog = None
+    if got is not None:
+        text, first, names = got
+        try:
+            prog = gl.compute_shader(ctx, text, "the Lit Object shader", bfs[0], first)
+        except BrdfxError:
+            if len(bfs) == 1:
+                raise
+    if prog is None:                    # each alone: its own located errors
+        return [r for bf, p in zip(bfs, params)
+                for r in shade_many([bf], gbuf, scene, [p], progress)]
+    uniforms = {}
+    for bf, p, name in zip(bfs, params, names):
+        uniforms.update({name[k]: v for k, v in gl_program_uniforms(bf, p).items()})
     uniforms.update({"brdfx_total": int(scene.samples) if ibl else 1,
                      "brdfx_scramble": int(scene.scramble) & 0xFFFFFFFF,
                      "brdfx_light": tuple(float(x) for x in light_direction(
                          scene.theta_in, scene.phi_in)),
-                     "brdfx_face": environment.face if environment else 1,
-                     "brdfx_pass": PASS})
+                     "brdfx_face": face, "brdfx_pass": PASS})
     count = gbuf.normal.shape[0]
     total = int(scene.samples) if ibl else 1
-    out = np.zeros((count, 6), np.float32)
+    stride = 4 * len(bfs) + 1
+    out = np.zeros((count, stride), np.float32)
     for start in range(0, count, _BATCH):
         stop = min(count, start + _BATCH)
         out[start:stop] = run(ctx, prog, stop - start,
                               [gbuf.normal[start:stop],
                                gbuf.pixel[start:stop].view(np.float32)], extra,
-                              uniforms, total)
+                              uniforms, total, stride)
         if progress:
             progress(f"shading {stop} of {count} pixels")
     prog.release()
-    if not (out[:, 4] == total).all():   # every sample ran (no loop was cut short)
-        raise BrdfxError(f"the Lit Object pass ran {int(out[:, 4].min())} of {total} "
-                         "samples on some pixel (Mesa stopped a loop)", bf.path)
-    return out[:, :3].astype(np.float64) / total, int(out[:, 3].sum())
+    if not (out[:, -1] == total).all():   # every sample ran (no loop was cut short)
+        raise BrdfxError(f"the Lit Object pass ran {int(out[:, -1].min())} of {total} "
+                         "samples on some pixel (Mesa stopped a loop)", bfs[0].path)
+    return [(out[:, 4 * k:4 * k + 3].astype(np.float64) / total,
+             int(out[:, 4 * k + 3].sum())) for k in range(len(bfs))]
 
 
-def run(ctx, prog, count, inputs, tables, uniforms, total) -> np.ndarray:
+def run(ctx, prog, count, inputs, tables, uniforms, total, stride) -> np.ndarray:
     """Every pass of PASS samples over count pixels, summed on the device: inputs at
-    bindings 0 and 1, the sums (count x 6) at 2, the tables at 3, 4, 5."""
+    bindings 0 and 1, the sums (count x stride) at 2, the tables at 3, 4, 5."""
     ctx.__enter__()
     bufs = [ctx.buffer(np.ascontiguousarray(a, np.float32).tobytes()) for a in inputs]
-    out = ctx.buffer(np.zeros(max(count, 1) * 6, np.float32).tobytes())
+    out = ctx.buffer(np.zeros(max(count, 1) * stride, np.float32).tobytes())
     extra = [ctx.buffer(np.ascontiguousarray(t, np.float32).tobytes()) for t in tables]
     try:
         for i, b in enumerate(bufs):
@@ -286,11 +374,11 @@ def run(ctx, prog, count, inputs, tables, uniforms, total) -> np.ndarray:
             with gl.sigint.ends_process():
                 prog.run((count + gl.LOCAL_SIZE - 1) // gl.LOCAL_SIZE)
             ctx.memory_barrier()
-        res = np.frombuffer(out.read(), np.float32)[:count * 6].copy()
+        res = np.frombuffer(out.read(), np.float32)[:count * stride].copy()
     finally:
         for b in bufs + extra + [out]:
             b.release()
-    return res.reshape(count, 6)
+    return res.reshape(count, stride)
 
 
 def gl_program_uniforms(bf, params=None) -> dict:
