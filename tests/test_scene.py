@@ -309,3 +309,113 @@ def test_files_rendered_in_one_pass_are_each_files_own_render(gl_context, tmp_pa
             alone = scene.render(bf, sc)
             assert np.array_equal(img.linear, alone.linear), bf.path
     assert not np.array_equal(together[2].linear, together[3].linear)
+
+
+def write_ptex(path, faces, encoding="zipped", dtype=3):
+    """A Ptex file of faces ((res, res, 3) arrays), written here from the format's
+    definition to test the reader: float32 or uint8 data, faces zipped, constant
+    (a flagged face, its value in the constant block) or tiled."""
+    import struct
+    import zlib
+    kind = {0: np.uint8, 3: np.float32}[dtype]
+    scale = 255.0 if dtype == 0 else 1.0
+    n = len(faces)
+    infos, consts, heads, blocks = b"", b"", [], b""
+    for f in faces:
+        res = int(np.log2(f.shape[0]))
+        const = encoding == "constant"
+        infos += struct.pack("<bbBB4i", res, res, 0, 1 if const else 0, -1, -1, -1, -1)
+        px = (f.reshape(-1, 3).mean(0) * scale).astype(kind)
+        consts += px.tobytes()
+        if const:
+            heads.append(0)
+            continue
+        planes = (np.moveaxis(f, -1, 0) * scale).astype(kind)
+        if encoding == "tiled":              # 2 x 2 tiles, each zipped
+            t = f.shape[0] // 2
+            tiles = b"".join(zlib.compress(np.ascontiguousarray(
+                planes[:, j * t:(j + 1) * t, i * t:(i + 1) * t]).tobytes())
+                for j in range(2) for i in range(2))
+            sizes, at = [], 0
+            for j in range(2):
+                for i in range(2):
+                    z = zlib.compress(np.ascontiguousarray(
+                        planes[:, j * t:(j + 1) * t, i * t:(i + 1) * t]).tobytes())
+                    sizes.append(len(z) | (1 << 30))
+            th = zlib.compress(np.array(sizes, "<u4").tobytes())
+            block = struct.pack("<bbI", res - 1, res - 1, len(th)) + th + tiles
+            heads.append(len(block) | (3 << 30))
+        else:
+            block = zlib.compress(planes.tobytes())
+            heads.append(len(block) | (1 << 30))
+        blocks += block
+    zinfos, zconsts = zlib.compress(infos), zlib.compress(consts)
+    zheads = zlib.compress(np.array(heads, "<u4").tobytes())
+    level = zheads + blocks
+    levelinfo = struct.pack("<QII", len(level), len(zheads), n)
+    header = struct.pack("<4sIIIiHHIIIIIIQII", b"Ptex", 1, 1, dtype, -1, 3, 1, n, 0,
+                         len(zinfos), len(zconsts), len(levelinfo), 0, len(level), 0, 0)
+    path.write_bytes(header + zinfos + zconsts + levelinfo + level)
+
+
+@pytest.mark.parametrize("encoding, dtype", [("zipped", 3), ("tiled", 3),
+                                             ("constant", 3), ("zipped", 0)])
+def test_a_penv_probe_is_read_as_brdf_explorer_packs_it(tmp_path, encoding, dtype):
+    from brdfexplorer_export.scene import env
+    rng = np.random.default_rng(3)
+    faces = [rng.random((8, 8, 3)).astype(np.float32) for _ in range(6)]
+    if encoding == "constant":
+        faces = [np.full((8, 8, 3), k + 0.5, np.float32) for k in range(6)]
+    if dtype == 0:
+        faces = [np.round(f * 255) / 255 for f in faces]
+    write_ptex(tmp_path / "p.penv", faces, encoding, dtype)
+    e = env.Environment(str(tmp_path / "p.penv"))
+    want = np.concatenate(faces, axis=1)[::-1]    # side by side, flipped vertically
+    assert e.face == 8 and np.allclose(e.strip(), want, atol=1e-6)
+    # the cube's lookup of each face's centre direction lands in that face's texels
+    centre = env.cube_point(np.array([(k + 0.5) / 6 for k in range(6)]),
+                            np.full(6, 0.5))
+    got = e.radiance(centre)
+    for k in range(6):
+        assert np.any(np.all(np.isclose(faces[k].reshape(-1, 3), got[k]), -1)), k
+
+
+def test_a_constant_probe_is_the_furnace(tmp_path, gl_context):
+    from brdfexplorer_export.brdf.file import loads_file
+    write_ptex(tmp_path / "one.penv", [np.ones((16, 16, 3), np.float32)] * 6, "zipped")
+    bf = load_file(os.path.join(BRDFS, "blinn_phong.brdf"))
+    for sampling in scene.SAMPLINGS:
+        probe = scene.render(bf, scene.Scene(size=24, env=str(tmp_path / "one.penv"),
+                                             sampling=sampling))
+        furnace = scene.render(bf, scene.Scene(size=24, sampling=sampling))
+        if sampling == "uniform":      # every texel is 1: the same sums
+            assert np.array_equal(probe.linear, furnace.linear)
+        else:                          # other tables (16 texels a side, not 128)
+            assert np.abs(probe.display().astype(int)
+                          - furnace.display().astype(int)).max() <= 1
+
+
+def test_a_damaged_probe_is_one_line(tmp_path):
+    write_ptex(tmp_path / "p.penv", [np.ones((8, 8, 3), np.float32)] * 6)
+    data = (tmp_path / "p.penv").read_bytes()
+    (tmp_path / "cut.penv").write_bytes(data[:len(data) - 40])
+    (tmp_path / "five.penv").write_bytes(b"Ptex" + data[4:])
+    write_ptex(tmp_path / "five.penv", [np.ones((8, 8, 3), np.float32)] * 5)
+    f = os.path.join(BRDFS, "blinn_phong.brdf")
+    for name, words in (("cut.penv", "Ptex"), ("five.penv", "six equal square faces")):
+        r = brdfx("scene", f, "--env", str(tmp_path / name), "--size", "16",
+                  "-o", str(tmp_path / "x.png"))
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and words in r.stderr, \
+            r.stderr
+
+
+@pytest.mark.skipif(not os.environ.get("BRDFX_REFERENCE_PROBES"),
+                    reason="BRDF Explorer's probes not here (BRDFX_REFERENCE_PROBES)")
+def test_brdf_explorers_probes(gl_context):
+    from brdfexplorer_export.scene import env
+    folder = os.environ["BRDFX_REFERENCE_PROBES"]
+    furnace = env.Environment(os.path.join(folder, "furnace.penv"))
+    assert np.array_equal(furnace.strip(), np.ones_like(furnace.strip()))
+    for name in ("beach.penv", "spot.penv"):
+        e = env.Environment(os.path.join(folder, name))
+        assert e.strip().shape == (e.face, 6 * e.face, 3) and e.strip().max() > 1.0

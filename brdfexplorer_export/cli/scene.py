@@ -29,8 +29,8 @@ def add_scene_options(p) -> None:
                    "(default); directional: one light in eye space")
     p.add_argument("--env", default="furnace", metavar="furnace|spot|sky|PATH",
                    help="the environment of --light ibl, fixed to the camera: furnace "
-                   "(1 everywhere, the default), spot, sky, or a lat-long .hdr/.exr "
-                   "image (OpenImageIO)")
+                   "(1 everywhere, the default), spot, sky, a lat-long .hdr/.exr "
+                   "image (OpenImageIO) or a BRDF Explorer .penv probe")
     p.add_argument("--sampling", choices=scene.SAMPLINGS, default="uniform",
                    help="uniform over the cube's faces (BRDF Explorer's 'No IS', the "
                    "default) or importance-sampled by the environment's luminance "
@@ -93,7 +93,8 @@ def _scene(args, scramble: int = 0):
 def _load(args):
     from ..scene import env, objects
     objects.identity(args.object)         # a missing or unknown object: before any work
-    env.identity(args.env)
+    if args.light == "ibl":
+        env.Environment(args.env)         # a damaged image or probe too
     files = [load_file(f) for f in args.files]
     settings = P.settings_for(files, param_assignments(args.param))
     return files, settings

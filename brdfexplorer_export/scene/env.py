@@ -1,5 +1,6 @@
 """Environments of the Lit Object view: the built-ins, lat-long images (.hdr, .exr
-through OpenImageIO), their cube strip and the importance-sampling tables.
+through OpenImageIO), BRDF Explorer's `.penv` probes (scene/ptex.py), their cube strip
+and the importance-sampling tables.
 
 Every environment is fixed to the camera (eye-space directions, y up). The cube strip
 is BRDF Explorer's layout: six faces of F x F texels side by side (+X -X +Y -Y +Z -Z),
@@ -20,7 +21,7 @@ import os
 import numpy as np
 
 BUILT_IN = ("furnace", "spot", "sky")
-FILE_FORMATS = (".hdr", ".exr")
+FILE_FORMATS = (".hdr", ".exr", ".penv")
 LUMINANCE = np.array([0.3, 0.59, 0.11])
 FACE = 128          # texels per face side of a built-in's table
 MAX_FACE = 512
@@ -50,13 +51,30 @@ def cube_point(u, v) -> np.ndarray:
     face = np.minimum(fu.astype(int), 5)
     s, t = (fu - np.floor(fu)) * 2 - 1, v * 2 - 1
     one = np.ones_like(s)
-    faces = [(one, -t, -s), (-one, -t, s), (s, one, t), (s, -one, -t), (s, -t, one),
-             (-s, -t, -one)]
+    faces = [(one, t, -s), (-one, t, s), (s, one, -t), (s, -one, t), (s, t, one),
+             (-s, t, -one)]
     out = np.zeros(u.shape + (3,))
     for k, f in enumerate(faces):
         m = face == k
         out[m] = np.stack(f, -1)[m]
     return out
+
+
+def strip_coordinates(d: np.ndarray):
+    """(u, v) on the strip of directions d: the inverse of cube_point."""
+    d = np.asarray(d, np.float64)
+    a = np.abs(d)
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    on_x = (a[..., 0] >= a[..., 1]) & (a[..., 0] >= a[..., 2])
+    on_y = ~on_x & (a[..., 1] >= a[..., 2])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        face = np.where(on_x, np.where(x > 0, 0, 1), np.where(on_y, np.where(y > 0, 2, 3),
+                                                             np.where(z > 0, 4, 5)))
+        m = np.where(on_x, a[..., 0], np.where(on_y, a[..., 1], a[..., 2]))
+        px, py, pz = x / m, y / m, z / m
+    s = np.choose(face, [-pz, pz, px, px, px, -px])
+    t = np.choose(face, [py, py, -pz, pz, py, py])
+    return (face + (s + 1) / 2) / 6, (t + 1) / 2
 
 
 def texel_points(face: int) -> np.ndarray:
@@ -73,25 +91,37 @@ class Environment:
 
     def __init__(self, spec: str):
         self.spec = spec
-        self.latlong = None
-        if spec not in BUILT_IN:
+        self.latlong = self.cube = None
+        if spec.lower().endswith(".penv"):
+            self.cube = read_penv(spec)
+            self.face = self.cube.shape[0]
+        elif spec not in BUILT_IN:
             self.latlong = read_latlong(spec)
-        self.face = FACE if self.latlong is None else int(np.clip(
-            self.latlong.shape[1] // 4, 16, MAX_FACE))
+            self.face = int(np.clip(self.latlong.shape[1] // 4, 16, MAX_FACE))
+        else:
+            self.face = FACE
 
     @property
     def built_in(self) -> bool:
-        return self.latlong is None
+        return self.latlong is None and self.cube is None
 
     def radiance(self, d: np.ndarray) -> np.ndarray:
         d = np.asarray(d, np.float64)
         d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+        if self.cube is not None:          # the probe's texel along d
+            u, v = strip_coordinates(d)
+            f = self.face
+            col = np.clip((u * 6 * f).astype(int), 0, 6 * f - 1)
+            row = np.clip((v * f).astype(int), 0, f - 1)
+            return self.cube[row, col].astype(np.float64)
         if self.latlong is None:
             return builtin(self.spec, d)
         return lookup_latlong(self.latlong, d)
 
     def strip(self) -> np.ndarray:
         """(F, 6F, 3) float32 radiance at the strip's texel centres."""
+        if self.cube is not None:
+            return self.cube
         return self.radiance(texel_points(self.face)).astype(np.float32)
 
     def tables(self):
@@ -124,9 +154,28 @@ def identity(spec: str) -> str:
     from ..brdf.file import read_bytes
     from ..errors import BrdfxError
     if os.path.splitext(spec)[1].lower() not in FILE_FORMATS:
-        raise BrdfxError(f"--env: not {', '.join(BUILT_IN)} or a lat-long image "
-                         f"({', '.join(FILE_FORMATS)})", spec)
+        raise BrdfxError(f"--env: not {', '.join(BUILT_IN)}, a lat-long image (.hdr, "
+                         ".exr) or a light probe (.penv)", spec)
     return "sha256:" + hashlib.sha256(read_bytes(spec, 512 << 20)).hexdigest()
+
+
+def read_penv(path: str) -> np.ndarray:
+    """BRDF Explorer's probe: a Ptex cube map of six equal square faces (+X -X +Y -Y +Z
+    -Z), packed side by side and flipped vertically, as BRDF Explorer uploads it:
+    the (F, 6F, 3) float32 strip."""
+    from . import ptex
+    from ..brdf.file import read_bytes
+    from ..errors import BrdfxError
+    faces = ptex.read(path, read_bytes(path, 512 << 20))
+    f = faces[0].shape[0] if faces else 0
+    if len(faces) != 6 or any(x.shape[:2] != (f, f) or x.shape[2] < 3 for x in faces) \
+            or not 1 <= f <= MAX_FACE:
+        raise BrdfxError("a light probe is six equal square faces of 3 channels "
+                         f"(found {len(faces)} faces)", path)
+    strip = np.concatenate([x[..., :3] for x in faces], axis=1)[::-1]
+    if not np.isfinite(strip).all() or (strip < 0).any():
+        raise BrdfxError("the probe holds negative or non-finite values", path)
+    return np.ascontiguousarray(strip, np.float32)
 
 
 def read_latlong(path: str) -> np.ndarray:
@@ -136,8 +185,8 @@ def read_latlong(path: str) -> np.ndarray:
     from ..errors import BrdfxError
     ext = os.path.splitext(path)[1].lower()
     if ext not in FILE_FORMATS:
-        raise BrdfxError(f"--env: not {', '.join(BUILT_IN)} or a lat-long image "
-                         f"({', '.join(FILE_FORMATS)})", path)
+        raise BrdfxError(f"--env: not {', '.join(BUILT_IN)}, a lat-long image (.hdr, "
+                         ".exr) or a light probe (.penv)", path)
     read_bytes(path, 512 << 20)          # exists, is a file, within the limit
     try:
         import OpenImageIO as oiio

@@ -80,12 +80,12 @@ vec3 brdfx_cube_point(float u, float v)
     float fu = u * 6.0;
     int face = min(int(fu), 5);
     float s = fract(fu) * 2.0 - 1.0, t = v * 2.0 - 1.0;
-    if (face == 0) return vec3(1.0, -t, -s);
-    if (face == 1) return vec3(-1.0, -t, s);
-    if (face == 2) return vec3(s, 1.0, t);
-    if (face == 3) return vec3(s, -1.0, -t);
-    if (face == 4) return vec3(s, -t, 1.0);
-    return vec3(-s, -t, -1.0);
+    if (face == 0) return vec3(1.0, t, -s);
+    if (face == 1) return vec3(-1.0, t, s);
+    if (face == 2) return vec3(s, 1.0, -t);
+    if (face == 3) return vec3(s, -1.0, t);
+    if (face == 4) return vec3(s, t, 1.0);
+    return vec3(-s, t, -1.0);
 }
 #if BRDFX_TABLE
 vec3 brdfx_texel(float u, float v)
