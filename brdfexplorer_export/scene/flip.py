@@ -12,8 +12,8 @@ def flip(ref, test, hdr: bool) -> np.ndarray:
     try:
         import flip_evaluator
     except ImportError:
-        raise BrdfxError("FLIP needs NVIDIA's flip-evaluator (pip install flip-evaluator, "
-                         "or the extra .[scene])") from None
+        raise BrdfxError("FLIP needs NVIDIA's flip-evaluator (pip install "
+                         "flip-evaluator)") from None
     err, _, _ = flip_evaluator.evaluate(np.ascontiguousarray(ref, np.float32),
                                         np.ascontiguousarray(test, np.float32),
                                         "HDR" if hdr else "LDR", inputsRGB=not hdr,
