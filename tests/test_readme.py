@@ -1,7 +1,10 @@
-"""README says only what is true: every `brdfx ...` command line it shows runs, and its
-counts and lists of files come from the tree.
+"""README and the manual in docs/ say only what is true: every `brdfx ...` command line
+they show runs, and their counts and lists of files come from the tree; README stays a
+landing page (its length, the quick start and its figures near the top, every manual
+page linked).
 
-README is parsed when the test runs, so whatever commands it holds are the ones run.
+README and docs/*.md are parsed when the test runs (as one text, README first), so
+whatever commands they hold are the ones run.
 What counts as a command line (README's conventions):
 - a code span or a line of a ```sh block that starts with `brdfx ` (a shell line is
   split at `&&`; `python ...` parts after it run too);
@@ -29,7 +32,9 @@ import pytest
 from brdfexplorer_export import cli
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-README = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+LANDING = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+PAGES = sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
+README = "\n".join([LANDING] + [open(p, encoding="utf-8").read() for p in PAGES])
 BRDFS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "brdfs", "*.brdf")))
 CORPUS = glob.glob(os.path.join(ROOT, "tests", "glsl_corpus", "*.brdf"))
 
@@ -191,3 +196,36 @@ def test_readme_output_blocks_are_what_the_command_prints(capsys):
     for command, shown in blocks:
         assert cli.main(shlex.split(command)[1:]) == 0
         assert capsys.readouterr().out == shown, command
+
+
+# ---------------------------------------------------------------- the landing page
+
+def test_readme_is_a_landing_page():
+    lines = LANDING.splitlines()
+    assert len(lines) <= 250, len(lines)
+    first40, first60 = "\n".join(lines[:40]), "\n".join(lines[:60])
+    assert "```sh\npip install . && brdfx demo" in first40
+    assert 'pip install ".[test]" && pytest' in first40
+    assert re.search(r"`brdfx demo`: [\d.]+ s with every cache empty", first60)
+    assert re.search(r"`pytest`: \d+ tests in \d+ s", first60)
+    assert re.search(r"downloads \d+ MB", first60)
+
+
+def test_every_manual_page_is_linked_and_every_link_exists():
+    linked = set(re.findall(r"\]\(docs/([\w.-]+\.md)\)", LANDING))
+    assert linked == {os.path.basename(p) for p in PAGES}
+    for path, text in [(os.path.join(ROOT, "README.md"), LANDING)] + [
+            (p, open(p, encoding="utf-8").read()) for p in PAGES]:
+        for target in re.findall(r"\]\(([^)#:]+)\)", text):
+            assert os.path.exists(os.path.join(os.path.dirname(path), target)), \
+                (path, target)
+
+
+def test_the_suite_size_readme_states_is_the_tree():
+    said = [int(n) for n in re.findall(r"`pytest`: (\d+) tests", LANDING)]
+    r = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-n", "0",
+                        "-p", "no:cacheprovider", os.path.join(ROOT, "tests")],
+                       capture_output=True, text=True, cwd=ROOT)
+    m = re.search(r"(\d+) tests? collected", r.stdout)
+    assert m, r.stdout[-2000:]
+    assert said == [int(m.group(1))], (said, m.group(1))
