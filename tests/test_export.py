@@ -176,4 +176,9 @@ def test_demo_writes_what_it_promises_and_its_summary_is_the_json(tmp_path):
     assert not [ln for ln in tail if ln.startswith("blinn_phong ") and "1.00" not in ln]
     # it says what it is doing from the start, and its elapsed time at the end
     assert r.stderr.splitlines()[0].endswith(f"brdfx demo: 6 steps into {out}")
+    # the summary's "quick bench (..., N s)" is the step's own time, as its stage lines
+    said = float(re.search(r"quick bench \(.*, (\d+) s\): ", r.stdout).group(1))
+    stages = dict((m.group(2), float(m.group(1))) for m in re.finditer(
+        r"\[\s*([\d.]+)s\] (step 6/6|brdfx demo: done)", r.stderr))
+    assert abs(said - (stages["brdfx demo: done"] - stages["step 6/6"])) <= 1.5, said
     assert re.search(r"brdfx demo: done in \d+ s$", r.stderr.strip().splitlines()[-1])

@@ -94,6 +94,11 @@ class Source:
 def source(folder: str | None = None, backend: str = "numpy") -> Source:
     if folder is None and os.path.isdir(REPO_BRDFS):
         folder = REPO_BRDFS
+    elif folder is None and os.path.isdir("brdfs") and any(
+            f.endswith(".brdf") for f in os.listdir("brdfs")):
+        # an installed package has no repository beside it: the folder of the same
+        # name here (the repository's root, where README's commands run)
+        folder = os.path.abspath("brdfs")
     if folder is not None and not os.path.isdir(folder):
         raise BrdfxError("not a folder", folder)
     return Source(folder, backend)

@@ -38,6 +38,8 @@ def measured_targets(res: dict) -> list[Target]:
         timed = targets.is_timed(name)
         out.append(Target(name, "x pow, " + ("timed per lobe evaluation, baseline "
                                              "subtracted" if timed else
+                                             "counted from the GLSL (static op count)"
+                                             if name == targets.OPCOUNT else
                                              "counted from the compiler (modelled cycles)"),
                           cost_on(name)))
     return out

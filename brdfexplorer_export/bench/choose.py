@@ -462,7 +462,9 @@ def format_candidates(cands: list[Candidate], metric: str, tolerance: float,
         lines.append(f"no candidate meets tolerance {tolerance:.3g} ({metric})")
     else:
         ratio, where = winner.worst
-        how = "timed" if winner.costs[where].get("timed") else "counted from the compiler"
+        how = ("timed" if winner.costs[where].get("timed") else
+               "counted from the GLSL" if where == targets_mod.OPCOUNT else
+               "counted from the compiler")
         lines.append(f"selected: {winner.label} ({winner.variant.describe()}), "
                      f"{metric} {winner.max_error:.3g} <= {tolerance:.3g}, cost "
                      f"{ratio:.2f} x pow on {where} ({how}), the target that decided")

@@ -112,7 +112,7 @@ def run_measurements(target: str = "llvmpipe", *, gpu_targets=(), quick: bool = 
     run = _timed(target, allv, prim, quick, repeats, progress)
     if gpu_targets:     # after the timing, which must have the machine to itself
         stage(f"counting {len(allv)} lobe variants on {', '.join(gpu_targets)} side by "
-              f"side ({'; '.join(targets.compiler(t) for t in gpu_targets)})")
+              f"side ({'; '.join(dict.fromkeys(targets.compiler(t) for t in gpu_targets))})")
     counted_costs = counted.costs_on(allv, gpu_targets, regime)
     ns = accuracy.n_grid(1.0, variants.FULL_RANGE[1], quick=quick)
     stage(f"errors over {len(ns)} n (1 .. 1e4) in float32 ({run['f32'].name}) and "

@@ -16,6 +16,7 @@ regime of counted cycles is REGIME_DEFAULT everywhere (`--regime`).
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from ..backends import isa
@@ -91,10 +92,17 @@ def kind(target: str, whole_files: bool = False) -> str:
     return f"counted from the compiler (modelled cycles), {scope}"
 
 
+ISA_HINT = 'pip install ".[isa]"'
+
+
 def available_gpus() -> tuple[tuple[str, ...], str]:
-    """(the GPU compiler targets that can be counted here, why the others cannot)."""
+    """(the GPU compiler targets that can be counted here, why the others cannot: each
+    missing tool once, and one install hint for the pip packages, ISA_HINT)."""
     avail = isa.available_targets()
-    why = "; ".join(sorted({w for w in avail.values() if w}))
+    reasons = sorted({re.sub(r"\s*\(pip install [^)]*\)", "", w) for w in avail.values()
+                      if w})
+    pip = any("pip install" in w for w in avail.values() if w)
+    why = "; ".join(reasons) + (f" ({ISA_HINT})" if pip else "")
     return tuple(t for t in GPU if avail[t] is None), why
 
 

@@ -64,7 +64,7 @@ COMMANDS = {
 }
 # the commands that read the result cache or run compilers: --no-cache, --jobs, ...
 CACHED = ("demo", "export", "bench", "select", "fit", "isa", "check", "paper", "figures",
-          "scene", "compare")
+          "scene", "compare", "view")
 
 
 class _Parser(argparse.ArgumentParser):

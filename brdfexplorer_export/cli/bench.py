@@ -86,14 +86,15 @@ def demo_step(out_dir, args, plan) -> list[str]:
     avail, why = targets.available_gpus()
     gpus = [t for t in DEMO_GPU_TARGETS if t in avail]
     progress = Progress()
+    start = progress.elapsed()          # the step's own time, its files included
     res = runs.run_measurements("llvmpipe", gpu_targets=gpus, quick=True,
                                 progress=progress)
     progress.stage("writing tables, JSON and charts")
     written = report.write_outputs(res, folder, None)
     words, _ = recommend.recommend(res, charts.measured_targets(res))
     table = report.format_counted_table(res) or (
-        f"no GPU cost table: {why} (pip install \".[isa]\")")
-    return [f"quick bench ({res['renderer']}, {res['seconds']:.0f} s): "
+        f"no GPU cost table: {why}")
+    return [f"quick bench ({res['renderer']}, {progress.elapsed() - start:.0f} s): "
             f"{len(written)} files in {folder} (cost and error tables in timing.txt)",
             table, ""] + words + [
             f"Pictures: the paper's figures and Figures 7-8 in "
