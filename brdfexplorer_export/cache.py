@@ -125,7 +125,6 @@ def key(kind: str, parts) -> str:
 # bytes 68-71): a file without it is not brdfx's, and brdfx neither opens, changes
 # nor removes it.
 APPLICATION_ID = 0x62726478     # "brdx"
-_HEADER = b"SQLite format 3\0"
 
 
 class Unusable(Exception):
@@ -134,13 +133,30 @@ class Unusable(Exception):
 
 def _ours(path: str) -> bool | None:
     """True: a file brdfx made (its header says so, whatever the rest holds); False:
-    another file; None: no file there."""
+    another file; None: no file there. Read through SQLite itself: opening and closing
+    the file with a descriptor of our own would drop every POSIX lock this process
+    holds on it (SQLite's locks of a connection still open), and another process could
+    then write under them and corrupt the file."""
+    if not os.path.lexists(path):
+        return None
+    try:
+        db = sqlite3.connect(f"file:{urllib.parse.quote(path)}?mode=ro", uri=True,
+                             timeout=30.0)
+        try:
+            return db.execute("PRAGMA application_id").fetchone()[0] == APPLICATION_ID
+        finally:
+            db.close()
+    except sqlite3.DatabaseError:
+        pass
+    # SQLite cannot read it (another kind of file, or brdfx's own damaged beyond its
+    # header): its header's bytes decide, read directly (no live connection is lost:
+    # a file SQLite cannot read has none)
     try:
         with open(path, "rb") as f:
             head = f.read(100)
-    except FileNotFoundError:
-        return None
-    return (len(head) == 100 and head[:16] == _HEADER
+    except OSError:
+        return False
+    return (len(head) == 100 and head[:16] == b"SQLite format 3\0"
             and int.from_bytes(head[68:72], "big") == APPLICATION_ID)
 
 
@@ -416,6 +432,8 @@ def configure(*, enabled: bool = True, reuse_timings: bool = False) -> Store:
     With $BRDFX_CACHE_STATS set, the hit counts are said on stderr at exit (for
     tools/bench_cli.py)."""
     global _STORE
+    if _STORE is not None:      # one connection a process: the last run's is done
+        _STORE._close()
     _STORE = Store(enabled=enabled, reuse_timings=reuse_timings)
     if os.environ.get("BRDFX_CACHE_STATS") and not _SAID:
         import atexit

@@ -468,3 +468,38 @@ def test_gl_still_runs_a_loop_bounded_by_a_slider(tmp_path, gl_context):
         assert r.returncode == 0, r.stderr
         out[backend] = json.loads(r.stdout)
     assert out["numpy"]["rows"] == out["gl"]["rows"]
+
+
+SHARED_LOCK_PROBE = """
+import fcntl, os, struct, sys
+fd = os.open(sys.argv[1], os.O_RDWR)
+# SQLite's shared-lock byte range of the database file (os_unix.c: SHARED_FIRST)
+lock = struct.pack("hhqqi", fcntl.F_WRLCK, 0, 0x40000002, 510, 0)
+try:
+    fcntl.fcntl(fd, fcntl.F_SETLK, lock)
+except OSError:
+    sys.exit(3)            # another process holds a shared lock: its connection is live
+sys.exit(0)
+"""
+
+
+def test_looking_at_the_cache_keeps_this_processs_locks(tmp_path):
+    """A second store (every in-process command run makes one) checks the file it
+    opens through SQLite, never with a descriptor of its own: closing that would drop
+    the live connection's POSIX locks on the file, the last other process to close
+    would then believe itself alone and checkpoint and remove the write-ahead log
+    under it, and the file would be corrupt (a CI run once found rows under another
+    kind's keys)."""
+    first = cache.Store(str(tmp_path))
+    first.put("fit", ("a",), 1.0)
+    assert first.get("fit", ("a",)) == 1.0
+    probe = [sys.executable, "-c", SHARED_LOCK_PROBE, first.path]
+    assert subprocess.run(probe).returncode == 3       # the connection holds its lock
+    second = cache.Store(str(tmp_path))
+    assert second.get("fit", ("a",)) == 1.0
+    cache._ours(second.path)
+    cache._state(second.folder, second.path)
+    second._close()
+    assert subprocess.run(probe).returncode == 3, "this process's lock was dropped"
+    first._close()
+    assert subprocess.run(probe).returncode == 0       # released when done
