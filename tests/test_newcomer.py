@@ -3,7 +3,6 @@ demo's stage times true (tests/test_export.py's demo test), one progress line pe
 be counted from the GLSL, `brdfx paper` finding ./brdfs after any install, .venv/
 ignored, --no-cache wherever the cache is read."""
 import os
-import re
 import shutil
 import subprocess
 import sys

@@ -333,16 +333,12 @@ def write_ptex(path, faces, encoding="zipped", dtype=3):
         planes = (np.moveaxis(f, -1, 0) * scale).astype(kind)
         if encoding == "tiled":              # 2 x 2 tiles, each zipped
             t = f.shape[0] // 2
-            tiles = b"".join(zlib.compress(np.ascontiguousarray(
+            zipped = [zlib.compress(np.ascontiguousarray(
                 planes[:, j * t:(j + 1) * t, i * t:(i + 1) * t]).tobytes())
-                for j in range(2) for i in range(2))
-            sizes, at = [], 0
-            for j in range(2):
-                for i in range(2):
-                    z = zlib.compress(np.ascontiguousarray(
-                        planes[:, j * t:(j + 1) * t, i * t:(i + 1) * t]).tobytes())
-                    sizes.append(len(z) | (1 << 30))
-            th = zlib.compress(np.array(sizes, "<u4").tobytes())
+                for j in range(2) for i in range(2)]   # row by row, u fastest
+            tiles = b"".join(zipped)
+            th = zlib.compress(np.array([len(z) | (1 << 30) for z in zipped],
+                                        "<u4").tobytes())
             block = struct.pack("<bbI", res - 1, res - 1, len(th)) + th + tiles
             heads.append(len(block) | (3 << 30))
         else:
@@ -381,7 +377,6 @@ def test_a_penv_probe_is_read_as_brdf_explorer_packs_it(tmp_path, encoding, dtyp
 
 
 def test_a_constant_probe_is_the_furnace(tmp_path, gl_context):
-    from brdfexplorer_export.brdf.file import loads_file
     write_ptex(tmp_path / "one.penv", [np.ones((16, 16, 3), np.float32)] * 6, "zipped")
     bf = load_file(os.path.join(BRDFS, "blinn_phong.brdf"))
     for sampling in scene.SAMPLINGS:

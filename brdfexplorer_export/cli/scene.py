@@ -3,8 +3,6 @@ REF TEST` (the same scene from the same samples, judged by FLIP against its nois
 floor)."""
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 
 from ..brdf import params as P
@@ -229,9 +227,6 @@ def _compare_figure(ref, test, flip_map, files, sc, report, out, force) -> None:
     plots.save(fig, out, force)
 
 
-if __name__ == "__main__":   # pragma: no cover
-    sys.exit("run as: brdfx scene|compare")
-
 
 # ------------------------------------------------------------------ the demo's scene
 DEMO_SCENE = dict(object="torus", env="sky", size=256)
@@ -301,11 +296,11 @@ def _demo_figure(rows, files, sc, out, plan) -> None:
     cols = len(files) + len(files) - 1
     fig, axes = plt.subplots(len(rows), cols, figsize=(3.1 * cols, 3.3 * len(rows)),
                              squeeze=False)
-    for r, (n, imgs, maps, stats) in enumerate(rows):
+    for r, (n, imgs, maps, figures) in enumerate(rows):
         for c, ((name, _), img) in enumerate(zip(files, imgs)):
             axes[r, c].imshow(img.display())
             axes[r, c].set_title(f"{name}, n = {n:g}", fontsize=8)
-        for k, (m, st) in enumerate(zip(maps, stats)):
+        for k, (m, st) in enumerate(zip(maps, figures)):
             ax = axes[r, len(files) + k]
             ax.imshow(m, cmap="magma", vmin=0, vmax=1)
             ax.set_title(f"FLIP {files[k + 1][0].split(' ')[0]} vs pow\nmean "
