@@ -173,3 +173,31 @@ def test_a_page_whose_shader_fails_is_an_error(tmp_path, monkeypatch):
     with pytest.raises(BrdfxError, match="does not compile"):
         web.write_view([path], str(out))
     assert not out.exists()
+
+
+def test_a_deep_sum_is_split_into_temporaries_angle_accepts(tmp_path):
+    """ANGLE refuses expression trees deeper than 256: the 600-term sum prints as
+    temporaries of at most 2 x SPLIT operators each, still left to right."""
+    brdf = program.loads(deep_sum_file())
+    es = glsles.emit(brdf)
+    lines = [ln for ln in es.source.splitlines() if "u0_n * 0.5" in ln]
+    assert len(lines) > 3 and all(ln.count(" + ") <= 2 * glsles.SPLIT for ln in lines)
+    temps = [ln.split("=")[0].split()[-1] for ln in lines if ln.strip().startswith("float brdfx_t")]
+    # each temporary starts from the one before: the sum's order is kept
+    for a, b in zip(temps, temps[1:]):
+        assert any(ln.strip().startswith(f"float {b} = {a} + ") for ln in lines), (a, b)
+    glsles.check_compiles(glsles.source(brdf), "deep.brdf")   # glslang takes it
+
+
+def test_the_deep_sum_runs_in_chromium_as_in_the_evaluator():
+    import os
+    from brdfexplorer_export.backends import browser
+    if browser.chromium() is None:
+        if os.environ.get("BRDFX_REQUIRE_BROWSER", "") not in ("", "0"):
+            pytest.fail("BRDFX_REQUIRE_BROWSER is set but there is no chromium")
+        pytest.skip("no chromium")
+    brdf = program.loads(deep_sum_file())
+    L = np.array([[0.3, 0.2, 0.93], [0.1, 0.5, 0.86]])
+    V = np.array([[0.0, 0.0, 1.0]] * 2)
+    for s, got in zip(({}, {"n": 1.37}), browser.evaluate_runs(brdf, L, V, [{}, {"n": 1.37}])):
+        assert np.array_equal(got, brdf.evaluate(L, V, params=s).astype(np.float32)), s

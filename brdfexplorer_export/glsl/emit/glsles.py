@@ -43,7 +43,7 @@ from ...errors import BrdfxError
 from ..compile import LOOP_CAP
 from ..errors import GLSLError
 from ..types import Type
-from .base import P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run
+from .base import P_ASSIGN, P_POSTFIX, P_SEQ, EmitError, Printer, fresh_run, indent
 
 HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
 STEPS = "brdfx_steps"
@@ -97,6 +97,18 @@ def float_literal(value: float) -> str:
     return text if any(c in text for c in ".en") else text + ".0"
 
 
+SPLIT = 100       # ANGLE refuses expression trees deeper than 256 (see GlslesPrinter)
+
+
+def _children(n):
+    for f in n.fields:
+        v = getattr(n, f, None)
+        if isinstance(v, list):
+            yield from (x for x in v if isinstance(x, ast.Node))
+        elif isinstance(v, ast.Node):
+            yield v
+
+
 def int_literal(value: int) -> str:
     # the grammar keeps a hex literal >= 2^31 as its signed value: print its bits
     return str(value) if value >= 0 else hex(value & 0xFFFFFFFF)
@@ -111,7 +123,80 @@ class GlslesPrinter(Printer):
         self.polyfills: set = set()
         self.deferred: list[str] = []
         self._nfuncs = 0
+        self._hoisted: list[str] | None = None   # the statement's temporaries
+        self._no_hoist = False                    # a for loop's header: no room
+        self._depth: dict = {}
+        self._ntemps = 0
         super().__init__(items, program)
+
+    # ------------------------------------------------------------ ANGLE's depth
+    # ANGLE (Chromium's WebGL) refuses an expression whose tree is deeper than 256
+    # ("Expression too complex"), whatever the GLSL ES spec allows. A statement's
+    # side-effect-free subexpressions whose depth is a multiple of SPLIT are printed
+    # into temporaries declared just before it, so no printed expression is deeper
+    # than 2 x SPLIT. The operations, their operands and their order stay the
+    # same (a left-to-right sum stays left to right), so the rounding does too.
+    def stmt(self, s, depth: int) -> str:
+        if type(s) not in (ast.ExprStmt, ast.Decl, ast.Return) or self._hoisted is not None \
+                or self._no_hoist:
+            return super().stmt(s, depth)
+        self._hoisted = []
+        try:
+            text = super().stmt(s, depth)
+            pad = indent(self.indent_unit, depth)
+            return "".join(pad + h for h in self._hoisted) + text
+        finally:
+            self._hoisted = None
+
+    def _for(self, s, init, depth):
+        self._no_hoist = True        # the header's init and condition stay whole
+        try:
+            pad = indent(self.indent_unit, depth)
+            init = (self.stmt(init, 0).strip() if init is not None else "") or ";"
+            cond = self.expr(s.cond) if s.cond is not None else ""
+            step = self.expr(s.step) if s.step is not None else ""
+        finally:
+            self._no_hoist = False
+        return f"{pad}for ({init} {cond}; {step}) {self._sub(s.body, depth, True)}\n"
+
+    def expr(self, e, prec=P_SEQ) -> str:
+        if (self._hoisted is not None and isinstance(e, ast.Expr) and not e.const
+                and type(e) not in (ast.Name, ast.Index, ast.Field)   # may be written
+                and self._tree_depth(e) % SPLIT == 0 and self._pure(e)
+                and e.type is not None and e.type.array is None):
+            text = super().expr(e, P_ASSIGN)
+            name = f"brdfx_t{self._ntemps}"
+            self._ntemps += 1
+            self._hoisted.append(f"{declaration(e.type, name)} = {text};\n")
+            return name
+        return super().expr(e, prec)
+
+    def _tree_depth(self, e) -> int:
+        """The depth of e's tree (a leaf is 1), without recursion."""
+        stack, order = [e], []
+        while stack:
+            n = stack.pop()
+            if id(n) in self._depth or not isinstance(n, ast.Node):
+                continue
+            order.append(n)
+            stack.extend(c for c in _children(n) if id(c) not in self._depth)
+        for n in reversed(order):
+            self._depth[id(n)] = 1 + max((self._depth.get(id(c), 1) for c in _children(n)),
+                                         default=0)
+        return self._depth[id(e)]
+
+    def _pure(self, e) -> bool:
+        """No write (=, op=, ++, --) and no call of the snippet's own functions (which
+        may write globals or out parameters) anywhere in e: it may run earlier."""
+        key = ("pure", id(e))
+        if key not in self._depth:
+            self._depth[key] = not any(
+                type(n) is ast.Assign
+                or (type(n) in (ast.Postfix, ast.Unary) and n.op in ("++", "--"))
+                or (type(n) is ast.Call and (isinstance(n.target, ast.FunctionDef)
+                                             or getattr(n.target, "outs", ())))
+                for n in ast.walk(e))
+        return self._depth[key]
 
     # ------------------------------------------------------------ names
     def global_name(self, sym) -> str:
