@@ -15,9 +15,10 @@ Where: $BRDFX_CACHE_DIR, else $XDG_CACHE_HOME/brdfexplorer_export, else
 ~/.cache/brdfexplorer_export. SQLite in WAL mode with a busy timeout: two brdfx
 processes at once both write, neither loses an entry. A cache that cannot be used
 (corrupt, unreadable, read-only, disk full) is said once on stderr and bypassed; a
-value that does not decode is a miss. brdfx opens only a file it made (its
-header carries APPLICATION_ID) and never changes or removes another. Every run also keeps its results in memory, so
-the stages of one run (bench, select, fit in the demo) share them without decoding.
+value that does not decode is a miss. brdfx opens only a file it made (its header
+carries APPLICATION_ID) and never changes or removes another. Every run also keeps
+its results in memory, so the stages of one run (bench, select, fit in the demo)
+share them without decoding.
 """
 from __future__ import annotations
 

@@ -405,7 +405,8 @@ def format_report(report: dict) -> str:
     for r in report["backends"]:
         if "skipped" in r or "failed" in r:
             what = "skipped" if "skipped" in r else "FAILED"
-            lines.append(f"  {r['backend']:<20} {what}: {one_line(r.get('skipped') or r['failed'])}")
+            why = one_line(r.get("skipped") or r["failed"])
+            lines.append(f"  {r['backend']:<20} {what}: {why}")
             continue
         x = r["times_noise_floor"]
         lines.append(f"  {r['backend']:<20} {r['max_error_outside_undefined']:>15.3g} "

@@ -14,7 +14,8 @@ import sys
 
 
 def main(argv) -> int:
-    path, digest, symbol, count, nparams = argv[1], argv[2], argv[3], int(argv[4]), int(argv[5])
+    path, digest, symbol = argv[1], argv[2], argv[3]
+    count, nparams = int(argv[4]), int(argv[5])
     with open(path, "rb") as f:
         if hashlib.sha256(f.read()).hexdigest() != digest:
             print("the shared object changed after it was built; not loaded",
