@@ -208,3 +208,43 @@ def test_hostile_text_endless_loop_and_lost_context_are_contained(tmp_path):
     assert dom.files["endless.brdf"]["data-status"].startswith("a loop did not finish")
     assert dom.files["blinn_phong.brdf"]["data-status"] == "ok"
     assert dom.status["data-done"] == "1"
+
+
+@pytest.mark.parametrize("which", ["theta_h", "theta_d"])
+def test_theta_h_and_theta_d_plots_agree_with_the_evaluator(page, which):
+    """BRDF Explorer's theta_H and theta_D plots (L and V from the half and difference
+    angles, both moving): the page's 181 values against geometry.theta_h_curve /
+    theta_d_curve, within 1e-4 of the curve's peak, non-finite where the evaluator is."""
+    _, _, dom, names = page
+    curve = getattr(geometry, f"{which}_curve")
+    checked = 0
+    for name, path in names.items():
+        if name in UNDEFINED:
+            continue
+        got = np.array([[float(x) for x in row]
+                        for row in json.loads(dom.files[name]["data-" + which.replace("_", "-")])])
+        ref = curve(program.load(path)).rgb.astype(np.float64)
+        assert got.shape == ref.shape == (geometry.HALF_SAMPLES, 3), name
+        fin = np.isfinite(ref)
+        assert np.array_equal(fin, np.isfinite(got)), f"{name}: non-finite samples differ"
+        peak = float(np.max(np.abs(ref[fin]), initial=0.0))
+        err = float(np.max(np.abs(got - ref)[fin], initial=0.0))
+        assert err <= 1e-4 * peak + 1e-7, f"{name}: {which} max error {err:g}, peak {peak:g}"
+        checked += 1
+    assert checked >= 20
+
+
+def test_the_theta_sliders_follow_the_fragment(tmp_path):
+    require_browser()
+    out = tmp_path / "view.html"
+    blinn = os.path.join(ROOT, "brdfs", "blinn_phong.brdf")
+    write_view([blinn], out)
+    dom = _Sections(dump_dom(out, "dump=1&size=32&view=theta_h&thetaD=30&thetaH=10",
+                             tmp_path))
+    sec = next(iter(dom.files.values()))
+    brdf = program.load(blinn)
+    for which, at in (("theta_h", 30.0), ("theta_d", 10.0)):
+        got = np.array([[float(x) for x in row]
+                        for row in json.loads(sec["data-" + which.replace("_", "-")])])
+        ref = getattr(geometry, f"{which}_curve")(brdf, at).rgb
+        assert np.allclose(got, ref, rtol=1e-4, atol=1e-4 * np.abs(ref).max()), which

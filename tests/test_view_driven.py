@@ -127,8 +127,9 @@ def test_every_file_drawn_and_names_whole(page):
     assert all(title == t for t, _, title in labels)     # and a tooltip with the name
     titles = p.eval_on_selector_all("section.file[data-file='phong.brdf'] figcaption",
                                     "cs => cs.map(c => c.textContent)")
-    assert titles == ["polar plot", "cartesian plot (theta_V)", "lit sphere",
-                      "3D lobe (drag to turn)", "albedo (against theta_L)"]
+    assert titles == ["polar plot", "cartesian plot (theta_V)", "theta_H plot (at theta_D)",
+                      "theta_D plot (at theta_H)", "lit sphere", "3D lobe (drag to turn)",
+                      "albedo (against theta_L)"]
 
 
 def test_albedo_view_agrees_with_brdfx_check(page):

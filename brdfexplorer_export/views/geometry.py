@@ -101,7 +101,7 @@ def plotted_value(rgb, L, channel: str = "lum", ndotl: bool = False,
 @dataclass
 class Curve:
     """One plotted line: the directions evaluated and the value b at each."""
-    L: np.ndarray          # (3,)
+    L: np.ndarray          # (3,), or (S, 3) where L moves too (theta_H, theta_D)
     V: np.ndarray          # (S, 3)
     angle: np.ndarray      # (S,) screen angle a (polar) or theta_V (cartesian), radians
     rgb: np.ndarray        # (S, 3) the BRDF's value
@@ -236,3 +236,52 @@ def lobe3d_surface(program, theta_in=45.0, phi_in=45.0, params=None, channel="lu
     rgb = program.evaluate(L, V, N, X, Y, params=params, precision=precision)
     b = plotted_value(rgb, L, channel, ndotl, log)
     return V * b[..., None], b, L
+
+
+# ---------------------------------------------------------------- theta_H, theta_D
+# BRDF Explorer's theta_H and theta_D plots (brdftemplateAnglePlotThetaH/D): N = z;
+# L = N turned by theta_D about X, then by theta_H about Y; H = N turned by theta_H
+# about Y; V = L mirrored about H. One angle sweeps 0 .. 90 deg in 0.5 deg steps, the
+# other is the view's slider.
+HALF_SAMPLES = 181
+
+
+def half_angles() -> np.ndarray:
+    """The swept angle (radians) of the theta_H and theta_D plots: 0 .. 90 deg."""
+    return np.radians(np.arange(HALF_SAMPLES) * 0.5)
+
+
+def _rotate(v, axis, angle):
+    """v turned by angle about the unit axis (Rodrigues, as BRDF Explorer's rotate)."""
+    angle = np.asarray(angle, dtype=np.float64)[..., None]
+    n = axis * (v @ axis)[..., None]
+    return n + np.cos(angle) * (v - n) + np.sin(angle) * np.cross(axis, v)
+
+
+def half_difference_directions(theta_h, theta_d):
+    """(L, V) for half and difference angles (radians, broadcast against each other)."""
+    theta_h, theta_d = np.broadcast_arrays(np.asarray(theta_h, np.float64),
+                                           np.asarray(theta_d, np.float64))
+    N, X, Y = (np.array(a, np.float64) for a in ((0, 0, 1), (1, 0, 0), (0, 1, 0)))
+    L = _rotate(_rotate(np.broadcast_to(N, theta_d.shape + (3,)), X, theta_d), Y, theta_h)
+    H = _rotate(np.broadcast_to(N, theta_h.shape + (3,)), Y, theta_h)
+    V = 2.0 * (L * H).sum(-1, keepdims=True) * H - L
+    return L, V
+
+
+def theta_h_curve(program, theta_d=0.0, params=None, channel="lum", ndotl=False,
+                  log=False, precision="float32") -> Curve:
+    """BRDF Explorer's theta_H plot: the value against theta_H at theta_D (degrees)."""
+    a = half_angles()
+    L, V = half_difference_directions(a, np.radians(theta_d))
+    rgb = program.evaluate(L, V, params=params, precision=precision)
+    return Curve(L, V, a, rgb, plotted_value(rgb, L, channel, ndotl, log))
+
+
+def theta_d_curve(program, theta_h=0.0, params=None, channel="lum", ndotl=False,
+                  log=False, precision="float32") -> Curve:
+    """BRDF Explorer's theta_D plot: the value against theta_D at theta_H (degrees)."""
+    a = half_angles()
+    L, V = half_difference_directions(np.radians(theta_h), a)
+    rgb = program.evaluate(L, V, params=params, precision=precision)
+    return Curve(L, V, a, rgb, plotted_value(rgb, L, channel, ndotl, log))

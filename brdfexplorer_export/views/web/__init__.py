@@ -98,6 +98,7 @@ def page_data(paths) -> dict:
         "geometry": {"luminance": list(geometry.LUMINANCE),
                      "masks": {k: list(v) for k, v in geometry.MASKS.items()},
                      "polarSamples": geometry.POLAR_SAMPLES,
+                     "halfSamples": geometry.HALF_SAMPLES,
                      "sphereMargin": geometry.SPHERE_MARGIN,
                      "sphereBackground": geometry.SPHERE_BACKGROUND,
                      "lobeGrid": list(LOBE_GRID)},

@@ -7,9 +7,12 @@
   const GEO = DATA.geometry;
   const COLORS = DATA.colors;
   const RESERVED = new Set(["file", "view", "theta_in", "phi_in", "channel", "log",
-    "ndotl", "exposure", "gamma", "size", "dump", "lose", "overlay"]);
-  const VIEWS = ["all", "polar", "cartesian", "sphere", "lobe", "albedo", "overlay"];
+    "ndotl", "exposure", "gamma", "size", "dump", "lose", "overlay", "thetaD",
+    "thetaH"]);    // (no parameter has BRDF Explorer's names thetaD, thetaH: file.py)
+  const VIEWS = ["all", "polar", "cartesian", "theta_h", "theta_d", "sphere", "lobe",
+    "albedo", "overlay"];
   const TITLES = { polar: "polar plot", cartesian: "cartesian plot (theta_V)",
+    theta_h: "theta_H plot (at theta_D)", theta_d: "theta_D plot (at theta_H)",
     sphere: "lit sphere", lobe: "3D lobe (drag to turn)",
     albedo: "albedo (against theta_L)" };
   const hash = new URLSearchParams(location.hash.slice(1));
@@ -50,6 +53,7 @@
     uniforms: null, status: "pending", theta: 45, phi: 45, channel: "lum", log: false,
     ndotl: false, exposure: 0, gamma: 2.2, sphereNdotl: true, doubleTheta: true,
     overlay: false, polar: null, lobe: null, yaw: deg(-60), pitch: deg(25), queued: false,
+    thetaD: 0, thetaH: 0, half: null,
   }));
   const chosen = hash.get("file");
   const byName = new Map(files.map(f => [f.d.name, f]));
@@ -70,6 +74,9 @@
     if (own(GEO.masks, hash.get("channel"))) f.channel = hash.get("channel");
     if (hash.has("log")) f.log = hash.get("log") === "1";
     if (hash.has("ndotl")) f.ndotl = hash.get("ndotl") === "1";
+    const td = parseFloat(hash.get("thetaD")), tH = parseFloat(hash.get("thetaH"));
+    if (isFinite(td)) f.thetaD = Math.max(0, Math.min(90, td));
+    if (isFinite(tH)) f.thetaH = Math.max(0, Math.min(90, tH));
     const ex = parseFloat(hash.get("exposure")), ga = parseFloat(hash.get("gamma"));
     if (isFinite(ex)) f.exposure = ex;
     if (isFinite(ga) && ga > 0) f.gamma = ga;
@@ -231,6 +238,44 @@
       xy.push([bk * Math.cos(a), bk * Math.sin(a)]);
     }
     f.polar = { rgb, b, xy, looped: looped(out) };
+  }
+
+  // BRDF Explorer's theta_H / theta_D plots (geometry.half_difference_directions):
+  // L = N turned by theta_D about X, then by theta_H about Y; V = L mirrored about H
+  function rotate(v, a, t) {
+    const d = v[0] * a[0] + v[1] * a[1] + v[2] * a[2], c = Math.cos(t), s = Math.sin(t);
+    const n = [a[0] * d, a[1] * d, a[2] * d];
+    const x = [a[1] * v[2] - a[2] * v[1], a[2] * v[0] - a[0] * v[2], a[0] * v[1] - a[1] * v[0]];
+    return [0, 1, 2].map(k => n[k] + c * (v[k] - n[k]) + s * x[k]);
+  }
+  function halfDirections(th, td) {
+    const L = rotate(rotate([0, 0, 1], [1, 0, 0], td), [0, 1, 0], th);
+    const H = rotate([0, 0, 1], [0, 1, 0], th);
+    const d = 2 * (L[0] * H[0] + L[1] * H[1] + L[2] * H[2]);
+    return [L, [d * H[0] - L[0], d * H[1] - L[1], d * H[2] - L[2]]];
+  }
+  function computeHalf(f) {
+    const n = GEO.halfSamples, out = {};
+    for (const which of ["theta_h", "theta_d"]) {
+      const dirs = new Float32Array(n * 2 * 4), Lz = [];
+      for (let k = 0; k < n; k++) {       // the swept angle: k / 2 deg
+        const a = deg(k / 2);
+        const [L, V] = which === "theta_h" ? halfDirections(a, deg(f.thetaD))
+          : halfDirections(deg(f.thetaH), a);
+        dirs.set(V, 4 * k);
+        dirs.set(L, 4 * (n + k));
+        Lz.push(Math.fround(L[2]));
+      }
+      const res = run(f, n, 2, { brdfx_mode: ["i", 2] }, dirs);
+      const rgb = [], b = [];
+      for (let k = 0; k < n; k++) {
+        const v = res.subarray(4 * k, 4 * k + 3);
+        rgb.push([v[0], v[1], v[2]]);
+        b.push(plotted(f, v[0], v[1], v[2], Lz[k]));
+      }
+      out[which] = { rgb, b, looped: looped(res.subarray(0, 4 * n)) };
+    }
+    f.half = out;
   }
 
   function sphereLight(f) {    // geometry.sphere_light: in floats, as BRDF Explorer
@@ -475,6 +520,36 @@
     ctx.textAlign = "start";
   }
 
+  // the value against the swept angle of the theta_H or theta_D plot, 0 .. 90 deg
+  function drawHalf(canvas, f, which) {
+    const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
+    const b = f.half[which].b, n = b.length;
+    let top = 0, low = 0;    // scaled to 85 deg: grazing 1/N.L must not flatten the curve
+    for (let k = 0; k <= 170 && k < n; k++) {
+      if (isFinite(b[k])) { top = Math.max(top, b[k]); low = Math.min(low, b[k]); }
+    }
+    top = (top || 1) * 1.08; low = Math.min(-0.03 * top, low * 1.08);
+    const X = t => 30 + t / 90 * (W - 40), Y = v => 8 + (top - v) / (top - low) * (H - 28);
+    ctx.clearRect(0, 0, W, H);
+    ctx.strokeStyle = "#999"; ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(X(0), Y(0)); ctx.lineTo(X(90), Y(0)); ctx.stroke();
+    ctx.strokeStyle = f.color; ctx.lineWidth = 2; ctx.beginPath();
+    let pen = false;
+    for (let k = 0; k < n; k++) {
+      if (!isFinite(b[k])) { pen = false; continue; }
+      const x = X(k / 2), y = Y(Math.max(low, Math.min(top, b[k])));
+      if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+      pen = true;
+    }
+    ctx.stroke();
+    ctx.fillStyle = "#555"; ctx.font = "11px sans-serif";
+    ctx.textAlign = "center";
+    for (const t of [0, 30, 60, 90]) ctx.fillText(String(t), X(t), H - 6);
+    ctx.textAlign = "left";
+    ctx.fillText(num(+top.toPrecision(3)), 2, 14);
+    ctx.textAlign = "start";
+  }
+
   // "NaN at theta_V = -90 .. -30 deg (121 of 361)" for the non-finite polar samples
   function nonfiniteWords(f) {
     const b = f.polar.b, runs = [];
@@ -587,6 +662,8 @@
     if (focus.channel !== "lum") h.set("channel", focus.channel);
     if (focus.log) h.set("log", "1");
     if (focus.ndotl) h.set("ndotl", "1");
+    if (focus.thetaD !== 0) h.set("thetaD", num(focus.thetaD));
+    if (focus.thetaH !== 0) h.set("thetaH", num(focus.thetaH));
     if (focus.exposure !== 0) h.set("exposure", num(focus.exposure));
     if (focus.gamma !== 2.2) h.set("gamma", num(focus.gamma));
     for (const p of focus.d.params) {
@@ -683,12 +760,15 @@
     const views = el("div", { class: "views" });
     const polar = el("canvas", { class: "polar" });
     const cartesian = el("canvas", { class: "cartesian" });
+    const thetaH = el("canvas", { class: "theta_h" });
+    const thetaD = el("canvas", { class: "theta_d" });
     const sphere = el("canvas", { class: "sphere", width: String(SIZE), height: String(SIZE) });
     const lobe = el("canvas", { class: "lobe" });
     const figs = {};
     const albedo = el("canvas", { class: "albedo" });
-    for (const [name, c] of [["polar", polar], ["cartesian", cartesian], ["sphere", sphere],
-      ["lobe", lobe], ["albedo", albedo]]) {
+    for (const [name, c] of [["polar", polar], ["cartesian", cartesian],
+      ["theta_h", thetaH], ["theta_d", thetaD], ["sphere", sphere], ["lobe", lobe],
+      ["albedo", albedo]]) {
       const fig = el("figure", { class: "view", "data-view": name });
       fig.appendChild(el("figcaption", {}, TITLES[name]));
       fig.appendChild(c);
@@ -701,6 +781,8 @@
     const grid = el("div", { class: "controls" });
     slider(f, grid, "theta_in (deg)", 0, 90, () => f.theta, v => { f.theta = v; });
     slider(f, grid, "phi_in (deg)", 0, 360, () => f.phi, v => { f.phi = v; });
+    slider(f, grid, "theta_D (deg)", 0, 90, () => f.thetaD, v => { f.thetaD = v; });
+    slider(f, grid, "theta_H (deg)", 0, 90, () => f.thetaH, v => { f.thetaH = v; });
     for (const p of f.d.params) {
       if (p.kind === "float") {
         slider(f, grid, p.name, p.min, p.max, () => f.values[p.name], v => { f.values[p.name] = v; });
@@ -758,7 +840,8 @@
       drag = [e.clientX, e.clientY];
       drawLobe(f);
     });
-    f.dom = { root, status, log, polar, cartesian, sphere, lobe, albedo, figs };
+    f.dom = { root, status, log, polar, cartesian, thetaH, thetaD, sphere, lobe, albedo,
+      figs };
     if (!f.shown) root.classList.add("hidden");
     main.appendChild(root);
   }
@@ -789,15 +872,17 @@
         "(GLSL loops must end); the printed loops stop there");
       return;
     }
+    computeHalf(f);
     drawOwn(f);
     computeSphere(f);
     computeLobe(f);
     drawLobe(f);
     computeAlbedo(f);
     drawAlbedoOf(f);
-    if (f.sphereLooped || f.lobe.looped || f.albedo.looped) {
+    if (f.sphereLooped || f.lobe.looped || f.albedo.looped || f.half.theta_h.looped ||
+        f.half.theta_d.looped) {
       fail(f, "a loop did not finish within " + f.d.loopCap + " iterations on the " +
-        "sphere or the 3D lobe (GLSL loops must end)");
+        "sphere, the 3D lobe or the theta_H/theta_D plots (GLSL loops must end)");
       return;
     }
     if (DUMP) {
@@ -805,6 +890,10 @@
         f.albedo.rho.map(x => isFinite(x) ? x : String(x))));
       f.dom.root.setAttribute("data-polar", JSON.stringify(
         f.polar.rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
+      for (const which of ["theta_h", "theta_d"]) {
+        f.dom.root.setAttribute("data-" + which.replace("_", "-"), JSON.stringify(
+          f.half[which].rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
+      }
     }
     f.status = "ok";
     const nan = nonfiniteWords(f);
@@ -854,6 +943,14 @@
     drawCartesian(f.dom.cartesian, f);
     f.dom.figs.cartesian.querySelector(".words").textContent =
       "x: theta_V in degrees (+ = mirror side), plane phi_V = phi_in";
+    if (f.half) {
+      drawHalf(f.dom.thetaH, f, "theta_h");
+      f.dom.figs.theta_h.querySelector(".words").textContent = "x: theta_H in degrees; " +
+        "theta_D = " + num(f.thetaD) + " deg (BRDF Explorer's half/difference angles)";
+      drawHalf(f.dom.thetaD, f, "theta_d");
+      f.dom.figs.theta_d.querySelector(".words").textContent = "x: theta_D in degrees; " +
+        "theta_H = " + num(f.thetaH) + " deg";
+    }
   }
 
   // Views sized to the window; a switch of view needs no reload.
@@ -868,7 +965,8 @@
         fig.classList.toggle("hidden", !(VIEW === "all" || VIEW === name));
       }
       const h = single ? Math.min(Math.round(w * 0.58), tall) : Math.round(w * 0.6);
-      for (const c of [f.dom.polar, f.dom.cartesian, f.dom.lobe, f.dom.albedo]) {
+      for (const c of [f.dom.polar, f.dom.cartesian, f.dom.thetaH, f.dom.thetaD,
+        f.dom.lobe, f.dom.albedo]) {
         c.width = w; c.height = c === f.dom.lobe && single ? Math.min(w, tall) : h;
       }
       const side = single ? Math.min(w, tall) : w;
