@@ -248,3 +248,24 @@ def test_the_theta_sliders_follow_the_fragment(tmp_path):
                         for row in json.loads(sec["data-" + which.replace("_", "-")])])
         ref = getattr(geometry, f"{which}_curve")(brdf, at).rgb
         assert np.allclose(got, ref, rtol=1e-4, atol=1e-4 * np.abs(ref).max()), which
+
+
+def test_the_image_slice_agrees_with_the_evaluator(page):
+    """BRDF Explorer's image slice (theta_H across, theta_D down, at phi_D): the page's
+    64 x 64 BRDF values against geometry.slice_values, within 1e-4 of the peak."""
+    _, _, dom, names = page
+    checked = 0
+    for name, path in names.items():
+        if name in UNDEFINED:
+            continue
+        S = geometry.SLICE
+        got = np.frombuffer(base64.b64decode(dom.files[name]["data-slice"]),
+                            np.float32).reshape(S, S, 3).astype(np.float64)
+        ref = geometry.slice_values(program.load(path)).astype(np.float64)
+        fin = np.isfinite(ref)
+        assert np.array_equal(fin, np.isfinite(got)), f"{name}: non-finite samples differ"
+        peak = float(np.max(np.abs(ref[fin]), initial=0.0))
+        err = float(np.max(np.abs(got - ref)[fin], initial=0.0))
+        assert err <= 1e-4 * peak + 1e-7, f"{name}: slice max error {err:g}, peak {peak:g}"
+        checked += 1
+    assert checked >= 20

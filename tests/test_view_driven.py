@@ -129,7 +129,8 @@ def test_every_file_drawn_and_names_whole(page):
                                     "cs => cs.map(c => c.textContent)")
     assert titles == ["polar plot", "cartesian plot (theta_V)", "theta_H plot (at theta_D)",
                       "theta_D plot (at theta_H)", "lit sphere", "3D lobe (drag to turn)",
-                      "albedo (against theta_L)"]
+                      "albedo (against theta_L)",
+                      "image slice (theta_H across, theta_D down, at phi_D)"]
 
 
 def test_albedo_view_agrees_with_brdfx_check(page):

@@ -285,3 +285,31 @@ def theta_d_curve(program, theta_h=0.0, params=None, channel="lum", ndotl=False,
     L, V = half_difference_directions(np.radians(theta_h), a)
     rgb = program.evaluate(L, V, params=params, precision=precision)
     return Curve(L, V, a, rgb, plotted_value(rgb, L, channel, ndotl, log))
+
+
+# ---------------------------------------------------------------- the image slice
+# BRDF Explorer's image slice (brdftemplateImageSlice): theta_H across, theta_D down,
+# both 0 .. 90 deg at texel centres; H at (theta_H, phi_H = phi_in), D at (theta_D,
+# phi_D), L = D turned by theta_H about Y, then by phi_H about N; V = L mirrored
+# about H. Row 0 is theta_D's smallest.
+SLICE = 64
+
+
+def slice_directions(phi_in=45.0, phi_d=90.0, size: int = SLICE):
+    """(L, V), each (size, size, 3): row = theta_D, column = theta_H."""
+    a = (np.arange(size) + 0.5) / size * (np.pi / 2)
+    th, td = np.meshgrid(a, a)
+    ph, pd = np.radians(phi_in), np.radians(phi_d)
+    H = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], -1)
+    D = np.stack([np.sin(td) * np.cos(pd), np.sin(td) * np.sin(pd), np.cos(td)], -1)
+    L = _rotate(_rotate(D, np.array([0.0, 1.0, 0.0]), th), np.array([0.0, 0.0, 1.0]),
+                np.full(th.shape, ph))
+    V = 2.0 * (H * L).sum(-1, keepdims=True) * H - L
+    return L, V
+
+
+def slice_values(program, phi_in=45.0, phi_d=90.0, params=None, size: int = SLICE,
+                 precision="float32") -> np.ndarray:
+    """The BRDF over the slice, (size, size, 3), before N.L and the display."""
+    L, V = slice_directions(phi_in, phi_d, size)
+    return program.evaluate(L, V, params=params, precision=precision)

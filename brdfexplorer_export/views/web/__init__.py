@@ -99,6 +99,7 @@ def page_data(paths) -> dict:
                      "masks": {k: list(v) for k, v in geometry.MASKS.items()},
                      "polarSamples": geometry.POLAR_SAMPLES,
                      "halfSamples": geometry.HALF_SAMPLES,
+                     "slice": geometry.SLICE,
                      "sphereMargin": geometry.SPHERE_MARGIN,
                      "sphereBackground": geometry.SPHERE_BACKGROUND,
                      "lobeGrid": list(LOBE_GRID)},

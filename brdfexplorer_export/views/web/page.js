@@ -8,11 +8,12 @@
   const COLORS = DATA.colors;
   const RESERVED = new Set(["file", "view", "theta_in", "phi_in", "channel", "log",
     "ndotl", "exposure", "gamma", "size", "dump", "lose", "overlay", "thetaD",
-    "thetaH"]);    // (no parameter has BRDF Explorer's names thetaD, thetaH: file.py)
+    "thetaH", "phiD"]);    // (no parameter has BRDF Explorer's names thetaD, thetaH: file.py)
   const VIEWS = ["all", "polar", "cartesian", "theta_h", "theta_d", "sphere", "lobe",
-    "albedo", "overlay"];
+    "albedo", "slice", "overlay"];
   const TITLES = { polar: "polar plot", cartesian: "cartesian plot (theta_V)",
     theta_h: "theta_H plot (at theta_D)", theta_d: "theta_D plot (at theta_H)",
+    slice: "image slice (theta_H across, theta_D down, at phi_D)",
     sphere: "lit sphere", lobe: "3D lobe (drag to turn)",
     albedo: "albedo (against theta_L)" };
   const hash = new URLSearchParams(location.hash.slice(1));
@@ -53,7 +54,7 @@
     uniforms: null, status: "pending", theta: 45, phi: 45, channel: "lum", log: false,
     ndotl: false, exposure: 0, gamma: 2.2, sphereNdotl: true, doubleTheta: true,
     overlay: false, polar: null, lobe: null, yaw: deg(-60), pitch: deg(25), queued: false,
-    thetaD: 0, thetaH: 0, half: null,
+    thetaD: 0, thetaH: 0, half: null, phiD: 90, slice: null,
   }));
   const chosen = hash.get("file");
   const byName = new Map(files.map(f => [f.d.name, f]));
@@ -74,6 +75,8 @@
     if (own(GEO.masks, hash.get("channel"))) f.channel = hash.get("channel");
     if (hash.has("log")) f.log = hash.get("log") === "1";
     if (hash.has("ndotl")) f.ndotl = hash.get("ndotl") === "1";
+    const pd = parseFloat(hash.get("phiD"));
+    if (isFinite(pd)) f.phiD = pd;
     const td = parseFloat(hash.get("thetaD")), tH = parseFloat(hash.get("thetaH"));
     if (isFinite(td)) f.thetaD = Math.max(0, Math.min(90, td));
     if (isFinite(tH)) f.thetaH = Math.max(0, Math.min(90, tH));
@@ -266,7 +269,7 @@
         dirs.set(L, 4 * (n + k));
         Lz.push(Math.fround(L[2]));
       }
-      const res = run(f, n, 2, { brdfx_mode: ["i", 2] }, dirs);
+      const res = run(f, n, 2, { brdfx_mode: ["i", 2], brdfx_rows: ["i", 1] }, dirs);
       const rgb = [], b = [];
       for (let k = 0; k < n; k++) {
         const v = res.subarray(4 * k, 4 * k + 3);
@@ -276,6 +279,46 @@
       out[which] = { rgb, b, looped: looped(res.subarray(0, 4 * n)) };
     }
     f.half = out;
+  }
+
+  // BRDF Explorer's image slice (geometry.slice_directions): theta_H across, theta_D
+  // down (texel centres of 0 .. 90 deg), H at phi_in, D at phi_D
+  function computeSlice(f) {
+    const S = GEO.slice, ph = deg(f.phi), pd = deg(f.phiD);
+    const dirs = new Float32Array(S * 2 * S * 4), Lz = new Float32Array(S * S);
+    for (let r = 0; r < S; r++) {
+      const td = (r + 0.5) / S * Math.PI / 2;
+      const D = [Math.sin(td) * Math.cos(pd), Math.sin(td) * Math.sin(pd), Math.cos(td)];
+      for (let c = 0; c < S; c++) {
+        const th = (c + 0.5) / S * Math.PI / 2;
+        const H = [Math.sin(th) * Math.cos(ph), Math.sin(th) * Math.sin(ph), Math.cos(th)];
+        const L = rotate(rotate(D, [0, 1, 0], th), [0, 0, 1], ph);
+        const d = 2 * (H[0] * L[0] + H[1] * L[1] + H[2] * L[2]);
+        dirs.set([d * H[0] - L[0], d * H[1] - L[1], d * H[2] - L[2]], 4 * (r * S + c));
+        dirs.set(L, 4 * ((S + r) * S + c));
+        Lz[r * S + c] = L[2];
+      }
+    }
+    const res = run(f, S, 2 * S, { brdfx_mode: ["i", 2], brdfx_rows: ["i", S] }, dirs);
+    f.slice = { rgb: res.slice(0, 4 * S * S), Lz, looped: looped(res.subarray(0, 4 * S * S)) };
+  }
+  function drawSlice(canvas, f) {
+    const S = GEO.slice, ctx = canvas.getContext("2d"), img = ctx.createImageData(S, S);
+    const k = Math.pow(2, f.exposure);
+    for (let r = 0; r < S; r++) {       // row 0 of the canvas: theta_D = 90 deg
+      for (let c = 0; c < S; c++) {
+        const i = r * S + c, o = 4 * ((S - 1 - r) * S + c);
+        const w = f.ndotl ? Math.max(0, Math.min(1, f.slice.Lz[i])) : 1;
+        for (let ch = 0; ch < 3; ch++) {
+          const v = f.slice.rgb[4 * i + ch] * w * k;
+          img.data[o + ch] = isFinite(v) ? Math.round(255 * Math.min(1,
+            Math.pow(Math.max(v, 0), 1 / f.gamma))) : 0;
+        }
+        img.data[o + 3] = 255;
+      }
+    }
+    canvas.width = S; canvas.height = S;
+    ctx.putImageData(img, 0, 0);
   }
 
   function sphereLight(f) {    // geometry.sphere_light: in floats, as BRDF Explorer
@@ -662,6 +705,7 @@
     if (focus.channel !== "lum") h.set("channel", focus.channel);
     if (focus.log) h.set("log", "1");
     if (focus.ndotl) h.set("ndotl", "1");
+    if (focus.phiD !== 90) h.set("phiD", num(focus.phiD));
     if (focus.thetaD !== 0) h.set("thetaD", num(focus.thetaD));
     if (focus.thetaH !== 0) h.set("thetaH", num(focus.thetaH));
     if (focus.exposure !== 0) h.set("exposure", num(focus.exposure));
@@ -762,13 +806,14 @@
     const cartesian = el("canvas", { class: "cartesian" });
     const thetaH = el("canvas", { class: "theta_h" });
     const thetaD = el("canvas", { class: "theta_d" });
+    const slice = el("canvas", { class: "slice" });
     const sphere = el("canvas", { class: "sphere", width: String(SIZE), height: String(SIZE) });
     const lobe = el("canvas", { class: "lobe" });
     const figs = {};
     const albedo = el("canvas", { class: "albedo" });
     for (const [name, c] of [["polar", polar], ["cartesian", cartesian],
       ["theta_h", thetaH], ["theta_d", thetaD], ["sphere", sphere], ["lobe", lobe],
-      ["albedo", albedo]]) {
+      ["albedo", albedo], ["slice", slice]]) {
       const fig = el("figure", { class: "view", "data-view": name });
       fig.appendChild(el("figcaption", {}, TITLES[name]));
       fig.appendChild(c);
@@ -783,6 +828,7 @@
     slider(f, grid, "phi_in (deg)", 0, 360, () => f.phi, v => { f.phi = v; });
     slider(f, grid, "theta_D (deg)", 0, 90, () => f.thetaD, v => { f.thetaD = v; });
     slider(f, grid, "theta_H (deg)", 0, 90, () => f.thetaH, v => { f.thetaH = v; });
+    slider(f, grid, "phi_D (deg)", 0, 360, () => f.phiD, v => { f.phiD = v; });
     for (const p of f.d.params) {
       if (p.kind === "float") {
         slider(f, grid, p.name, p.min, p.max, () => f.values[p.name], v => { f.values[p.name] = v; });
@@ -841,7 +887,7 @@
       drawLobe(f);
     });
     f.dom = { root, status, log, polar, cartesian, thetaH, thetaD, sphere, lobe, albedo,
-      figs };
+      slice, figs };
     if (!f.shown) root.classList.add("hidden");
     main.appendChild(root);
   }
@@ -873,6 +919,7 @@
       return;
     }
     computeHalf(f);
+    computeSlice(f);
     drawOwn(f);
     computeSphere(f);
     computeLobe(f);
@@ -880,9 +927,10 @@
     computeAlbedo(f);
     drawAlbedoOf(f);
     if (f.sphereLooped || f.lobe.looped || f.albedo.looped || f.half.theta_h.looped ||
-        f.half.theta_d.looped) {
+        f.half.theta_d.looped || f.slice.looped) {
       fail(f, "a loop did not finish within " + f.d.loopCap + " iterations on the " +
-        "sphere, the 3D lobe or the theta_H/theta_D plots (GLSL loops must end)");
+        "sphere, the 3D lobe, the theta_H/theta_D plots or the slice (GLSL loops must " +
+      "end)");
       return;
     }
     if (DUMP) {
@@ -890,6 +938,14 @@
         f.albedo.rho.map(x => isFinite(x) ? x : String(x))));
       f.dom.root.setAttribute("data-polar", JSON.stringify(
         f.polar.rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
+      const rgb = new Float32Array(3 * GEO.slice * GEO.slice);
+      for (let i = 0; i < GEO.slice * GEO.slice; i++) {
+        rgb.set(f.slice.rgb.subarray(4 * i, 4 * i + 3), 3 * i);
+      }
+      let bin = "";
+      const bytes = new Uint8Array(rgb.buffer);
+      for (let i = 0; i < bytes.length; i++) bin += String.fromCharCode(bytes[i]);
+      f.dom.root.setAttribute("data-slice", btoa(bin));
       for (const which of ["theta_h", "theta_d"]) {
         f.dom.root.setAttribute("data-" + which.replace("_", "-"), JSON.stringify(
           f.half[which].rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
@@ -943,6 +999,12 @@
     drawCartesian(f.dom.cartesian, f);
     f.dom.figs.cartesian.querySelector(".words").textContent =
       "x: theta_V in degrees (+ = mirror side), plane phi_V = phi_in";
+    if (f.slice) {
+      drawSlice(f.dom.slice, f);
+      f.dom.figs.slice.querySelector(".words").textContent = "theta_H 0 .. 90 deg left " +
+        "to right, theta_D 0 .. 90 deg bottom to top; phi_H = phi_in, phi_D = " +
+        num(f.phiD) + " deg; exposure and gamma as the sphere's";
+    }
     if (f.half) {
       drawHalf(f.dom.thetaH, f, "theta_h");
       f.dom.figs.theta_h.querySelector(".words").textContent = "x: theta_H in degrees; " +
@@ -971,8 +1033,11 @@
       }
       const side = single ? Math.min(w, tall) : w;
       f.dom.sphere.style.width = f.dom.sphere.style.height = side + "px";
+      f.dom.slice.style.width = f.dom.slice.style.height = side + "px";   // scaled up
+      f.dom.slice.style.imageRendering = "pixelated";
       for (const fig of Object.values(f.dom.figs)) fig.style.width = (w + 2) + "px";
-      f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere");
+      f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere" &&
+        VIEW !== "slice");
       f.dom.root.classList.toggle("hidden", !f.shown || VIEW === "overlay");
       if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); drawAlbedoOf(f); }
     }

@@ -1,7 +1,8 @@
 // The views, after the file's printed code (glsl/emit/glsles.py). BRDF Explorer's frame:
 // N = (0, 0, 1), X = (1, 0, 0), Y = (0, 1, 0) except on the lit sphere (geometry.py).
 uniform int brdfx_mode;            // 0: V per pixel from brdfx_dirs; 1: the lit sphere;
-                                   // 2: V in row 0 of brdfx_dirs, L in row 1 (theta_H/D)
+                                   // 2: V in row y of brdfx_dirs, L in row y + rows
+uniform int brdfx_rows;            // mode 2: the rows of V (1: theta_H/D; the slice's)
 uniform highp sampler2D brdfx_dirs; // RGBA32F, V in .xyz (polar samples, lobe grid)
 uniform vec3 brdfx_L;              // the incident direction / the sphere's light
 uniform float brdfx_size;          // sphere: pixels per side
@@ -16,8 +17,9 @@ void main() {
     BRDFX_INIT();
     if (brdfx_mode == 0 || brdfx_mode == 2) {
         ivec2 at = ivec2(gl_FragCoord.xy);
-        vec3 V = texelFetch(brdfx_dirs, ivec2(at.x, brdfx_mode == 2 ? 0 : at.y), 0).xyz;
-        vec3 L = brdfx_mode == 2 ? texelFetch(brdfx_dirs, ivec2(at.x, 1), 0).xyz : brdfx_L;
+        vec3 V = texelFetch(brdfx_dirs, at, 0).xyz;
+        vec3 L = brdfx_mode == 2 ? texelFetch(brdfx_dirs, at + ivec2(0, brdfx_rows), 0).xyz
+                                 : brdfx_L;
         vec3 c = BRDFX_ENTRY(L, V, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0),
                              vec3(0.0, 1.0, 0.0));
         brdfx_color = vec4(c, BRDFX_LOOPED ? 1.0 : 0.0);
