@@ -73,7 +73,8 @@ def test_directional_light_is_the_lit_sphere_formula(gl_context):
     sc = scene.Scene(light="directional", size=48, theta_in=30, phi_in=60)
     img = scene.render(load_file(path), sc)
     gb = scene.objects.sphere(48)
-    L = scene.shader.light_direction(30, 60)
+    from brdfexplorer_export.brdf import frame
+    L = frame.incident_direction(30, 60)
     f = program.load(path).evaluate(L, np.array([0.0, 0.0, 1.0]), gb.normal.astype(float),
                                     np.cross([0.0, 1.0, 0.0], gb.normal))
     want = np.maximum(f, 0) * (gb.normal @ L)[:, None]

@@ -503,3 +503,23 @@ def test_looking_at_the_cache_keeps_this_processs_locks(tmp_path):
     assert subprocess.run(probe).returncode == 3, "this process's lock was dropped"
     first._close()
     assert subprocess.run(probe).returncode == 0       # released when done
+
+
+def test_the_child_loads_only_from_a_private_folder_even_with_the_right_digest(tmp_path):
+    """host_run.py checks the folder itself: an object whose SHA-256 is right but
+    whose folder others can write is not loaded (its constructor never runs)."""
+    need_cxx()
+    folder = tmp_path / "open"
+    folder.mkdir()
+    os.chmod(folder, 0o777)
+    planted_object(tmp_path, folder / "x.so")
+    digest = host._sha256(str(folder / "x.so"))
+    r = subprocess.run([sys.executable, "-I", "-S",
+                        os.path.join(ROOT, "brdfexplorer_export", "backends", "host_run.py"),
+                        str(folder / "x.so"), digest, "brdfx_eval", "1", "1"],
+                       input=b"\0" * 64, capture_output=True)
+    assert r.returncode == 3 and b"not loaded" in r.stderr, r.stderr
+    assert not (tmp_path / "ran").exists()
+    os.chmod(folder, 0o700)              # the same object, its folder now private
+    r = subprocess.run(r.args, input=b"\0" * 64, capture_output=True)
+    assert r.returncode == 0 and len(r.stdout) == 12 and (tmp_path / "ran").exists()

@@ -210,28 +210,47 @@ def test_hostile_text_endless_loop_and_lost_context_are_contained(tmp_path):
     assert dom.status["data-done"] == "1"
 
 
+def half_of(section, which) -> np.ndarray:
+    return np.array([[float(x) for x in row]
+                     for row in json.loads(section["data-" + which.replace("_", "-")])])
+
+
+def slice_of(section) -> np.ndarray:
+    S = geometry.SLICE
+    return np.frombuffer(base64.b64decode(section["data-slice"]), np.float32) \
+        .reshape(S, S, 3).astype(np.float64)
+
+
+def agrees_with_the_evaluator(page, dumped, reference, what) -> int:
+    """Every defined file's dumped values (dumped(section)) against reference(program):
+    within 1e-4 of the peak, non-finite exactly where the evaluator is; how many."""
+    _, _, dom, names = page
+    checked = 0
+    for name, path in names.items():
+        if name in UNDEFINED:
+            continue
+        got = dumped(dom.files[name])
+        ref = np.asarray(reference(program.load(path)), np.float64)
+        assert got.shape == ref.shape, name
+        fin = np.isfinite(ref)
+        assert np.array_equal(fin, np.isfinite(got)), f"{name}: non-finite samples differ"
+        peak = float(np.max(np.abs(ref[fin]), initial=0.0))
+        err = float(np.max(np.abs(got - ref)[fin], initial=0.0))
+        assert err <= 1e-4 * peak + 1e-7, f"{name}: {what} max error {err:g}, peak {peak:g}"
+        checked += 1
+    return checked
+
+
 @pytest.mark.parametrize("which", ["theta_h", "theta_d"])
 def test_theta_h_and_theta_d_plots_agree_with_the_evaluator(page, which):
     """BRDF Explorer's theta_H and theta_D plots (L and V from the half and difference
     angles, both moving): the page's 181 values against geometry.theta_h_curve /
     theta_d_curve, within 1e-4 of the curve's peak, non-finite where the evaluator is."""
-    _, _, dom, names = page
     curve = getattr(geometry, f"{which}_curve")
-    checked = 0
-    for name, path in names.items():
-        if name in UNDEFINED:
-            continue
-        got = np.array([[float(x) for x in row]
-                        for row in json.loads(dom.files[name]["data-" + which.replace("_", "-")])])
-        ref = curve(program.load(path)).rgb.astype(np.float64)
-        assert got.shape == ref.shape == (geometry.HALF_SAMPLES, 3), name
-        fin = np.isfinite(ref)
-        assert np.array_equal(fin, np.isfinite(got)), f"{name}: non-finite samples differ"
-        peak = float(np.max(np.abs(ref[fin]), initial=0.0))
-        err = float(np.max(np.abs(got - ref)[fin], initial=0.0))
-        assert err <= 1e-4 * peak + 1e-7, f"{name}: {which} max error {err:g}, peak {peak:g}"
-        checked += 1
-    assert checked >= 20
+    assert agrees_with_the_evaluator(page, lambda sec: half_of(sec, which),
+                                     lambda prog: curve(prog).rgb, which) >= 20
+    assert curve(program.load(os.path.join(ROOT, "brdfs", "blinn_phong.brdf"))).rgb.shape \
+        == (geometry.HALF_SAMPLES, 3)
 
 
 def test_the_theta_sliders_follow_the_fragment(tmp_path):
@@ -244,8 +263,7 @@ def test_the_theta_sliders_follow_the_fragment(tmp_path):
     sec = next(iter(dom.files.values()))
     brdf = program.load(blinn)
     for which, at in (("theta_h", 30.0), ("theta_d", 10.0)):
-        got = np.array([[float(x) for x in row]
-                        for row in json.loads(sec["data-" + which.replace("_", "-")])])
+        got = half_of(sec, which)
         ref = getattr(geometry, f"{which}_curve")(brdf, at).rgb
         assert np.allclose(got, ref, rtol=1e-4, atol=1e-4 * np.abs(ref).max()), which
 
@@ -253,19 +271,4 @@ def test_the_theta_sliders_follow_the_fragment(tmp_path):
 def test_the_image_slice_agrees_with_the_evaluator(page):
     """BRDF Explorer's image slice (theta_H across, theta_D down, at phi_D): the page's
     64 x 64 BRDF values against geometry.slice_values, within 1e-4 of the peak."""
-    _, _, dom, names = page
-    checked = 0
-    for name, path in names.items():
-        if name in UNDEFINED:
-            continue
-        S = geometry.SLICE
-        got = np.frombuffer(base64.b64decode(dom.files[name]["data-slice"]),
-                            np.float32).reshape(S, S, 3).astype(np.float64)
-        ref = geometry.slice_values(program.load(path)).astype(np.float64)
-        fin = np.isfinite(ref)
-        assert np.array_equal(fin, np.isfinite(got)), f"{name}: non-finite samples differ"
-        peak = float(np.max(np.abs(ref[fin]), initial=0.0))
-        err = float(np.max(np.abs(got - ref)[fin], initial=0.0))
-        assert err <= 1e-4 * peak + 1e-7, f"{name}: slice max error {err:g}, peak {peak:g}"
-        checked += 1
-    assert checked >= 20
+    assert agrees_with_the_evaluator(page, slice_of, geometry.slice_values, "slice") >= 20

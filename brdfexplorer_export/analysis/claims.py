@@ -49,15 +49,15 @@ def scene_rows(src: measure.Source) -> list[dict]:
     against blinn_phong's (the same samples) beside the noise floor (blinn_phong
     against itself under another sample scramble), and the furnace energy ratio."""
     from .. import scene
-    from ..scene.flip import flip, ldr
+    from ..scene.flip import flip, ldr, stats
     pw, _ = src.file("blinn_phong")
     gg, _ = src.file("paper_combined")
     sc = scene.Scene(**SCENE)
     ref, test = scene.render_many([pw, gg], sc, [{"n": SCENE_N}] * 2)
     other = scene.render(pw, scene.Scene(**SCENE, scramble=1), {"n": SCENE_N})
     mask = ref.mask
-    got = float(flip(ldr(ref), ldr(test), False)[mask].mean())
-    floor = float(flip(ldr(ref), ldr(other), False)[mask].mean())
+    got = stats(flip(ldr(ref), ldr(test), False), mask)["mean"]
+    floor = stats(flip(ldr(ref), ldr(other), False), mask)["mean"]
     ratios = {f"{n:g}": float(scene.albedo(gg, {"n": n})[0] / scene.albedo(pw, {"n": n})[0])
               for n in ENERGY_N}
     where = f"{sc.describe()}, n = {SCENE_N:g}"

@@ -201,6 +201,20 @@ def wrapper_source(bf: BrdfFile) -> tuple[str, int]:
     return head + bf.shader + _FILE_TAIL, head.count("\n") + 1
 
 
+def uniform_values(bf: BrdfFile, params: dict | None = None) -> dict:
+    """{parameter: uniform value} of a file: its defaults, overridden by params."""
+    params = dict(params or {})
+    out = {}
+    for p in bf.parameters:
+        value = params.pop(p.name, p.default)
+        out[p.name] = (bool(value) if p.kind == "bool" else
+                       tuple(float(v) for v in value) if p.kind == "color"
+                       else float(value))
+    if params:
+        raise BrdfxError(f"unknown parameter(s): {', '.join(sorted(params))}", bf.path)
+    return out
+
+
 class GLProgram:
     """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on the GL device."""
 
@@ -222,17 +236,7 @@ class GLProgram:
         return self.file.parameters
 
     def uniforms(self, params: dict | None = None) -> dict:
-        params = dict(params or {})
-        out = {}
-        for p in self.file.parameters:
-            value = params.pop(p.name, p.default)
-            out[p.name] = (bool(value) if p.kind == "bool" else
-                           tuple(float(v) for v in value) if p.kind == "color"
-                           else float(value))
-        if params:
-            raise BrdfxError(f"unknown parameter(s): {', '.join(sorted(params))}",
-                             self.file.path)
-        return out
+        return uniform_values(self.file, params)
 
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32"):

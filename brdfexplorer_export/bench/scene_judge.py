@@ -14,12 +14,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 
 from .. import cache, lobes, scene
 from ..brdf import export
 from ..errors import BrdfxError
-from ..scene.flip import flip, ldr
+from ..scene.flip import flip, ldr, stats
 
 FLIP_STATS = ("mean", "p99")
 SCENE_N = 3            # sampled n: the range's ends and its geometric middle
@@ -71,10 +70,7 @@ def _pow_file(lo: float, hi: float):
 
 
 def flip_of(ref: scene.Image, test: scene.Image, stat: str) -> float:
-    err = flip(ldr(ref), ldr(test), False)
-    mask = ref.mask | test.mask
-    v = err[mask] if mask.any() else err.reshape(-1)
-    return float(v.mean() if stat == "mean" else np.quantile(v, 0.99))
+    return stats(flip(ldr(ref), ldr(test), False), ref.mask | test.mask)[stat]
 
 
 def judge(candidates, lo: float, hi: float, spec: SceneSpec, export_spec, stat: str = "p99",

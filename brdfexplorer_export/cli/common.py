@@ -204,24 +204,6 @@ def check_precision(args) -> None:
                          "float32)")
 
 
-def finite(text: str) -> float:
-    """argparse type: a finite float (nan and inf are refused with one line)."""
-    try:
-        x = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(x):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
-    return x
-
-
-def positive(text: str) -> float:
-    x = finite(text)
-    if x <= 0:
-        raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
-    return x
-
-
 def write_json(data, path, force: bool = False) -> None:
     """--json's output: to stdout ('-') or to a file under the output policy."""
     outputs.write(path, outputs.to_json(data), force)

@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from ..backends import gl
+from ..brdf import frame
 from ..errors import BrdfxError
 from . import env as envs
 
@@ -282,11 +283,6 @@ def source(bfs, ibl: bool, env: str, table: bool = False, importance: bool = Fal
     return text + tail, first, [names for _, _, names in parts]
 
 
-def light_direction(theta_deg: float, phi_deg: float) -> np.ndarray:
-    t, p = np.radians(theta_deg), np.radians(phi_deg)
-    return np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)])
-
-
 def shade(bf, gbuf, scene, params=None, progress=None):
     """(count, 3) linear colours of the covered pixels, and how many samples were not
     finite."""
@@ -329,10 +325,10 @@ def shade_many(bfs, gbuf, scene, params=None, progress=None) -> list:
                 for r in shade_many([bf], gbuf, scene, [p], progress)]
     uniforms = {}
     for bf, p, name in zip(bfs, params, names):
-        uniforms.update({name[k]: v for k, v in gl_program_uniforms(bf, p).items()})
+        uniforms.update({name[k]: v for k, v in gl.uniform_values(bf, p).items()})
     uniforms.update({"brdfx_total": int(scene.samples) if ibl else 1,
                      "brdfx_scramble": int(scene.scramble) & 0xFFFFFFFF,
-                     "brdfx_light": tuple(float(x) for x in light_direction(
+                     "brdfx_light": tuple(float(x) for x in frame.incident_direction(
                          scene.theta_in, scene.phi_in)),
                      "brdfx_face": face, "brdfx_pass": PASS})
     count = gbuf.normal.shape[0]
@@ -379,19 +375,6 @@ def run(ctx, prog, count, inputs, tables, uniforms, total, stride) -> np.ndarray
         for b in bufs + extra + [out]:
             b.release()
     return res.reshape(count, stride)
-
-
-def gl_program_uniforms(bf, params=None) -> dict:
-    """The file's uniforms: defaults, overridden by params (converted values)."""
-    params = dict(params or {})
-    out = {}
-    for p in bf.parameters:
-        v = params.pop(p.name, p.default)
-        out[p.name] = (bool(v) if p.kind == "bool" else
-                       tuple(float(x) for x in v) if p.kind == "color" else float(v))
-    if params:
-        raise BrdfxError(f"unknown parameter(s): {', '.join(sorted(params))}", bf.path)
-    return out
 
 
 def background(spec: str, size: int) -> np.ndarray:
