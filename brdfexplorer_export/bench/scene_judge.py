@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-
 from .. import cache, lobes, scene
 from ..brdf import export
 from ..errors import BrdfxError
