@@ -49,7 +49,7 @@ SLOW = {
     "candidate's file through RADV; tests/test_fit.py runs fit and these counts",
     "brdfx fit --target sm_90 --n-range 16 1000 --quick": "every candidate's file "
     "through NVRTC and ptxas; tests/test_fit.py runs fit (opcount, as README's too)",
-    "brdfx select --n-range 16 256 --scene torus:sky --max-flip 0.02 --target gfx1100":
+    "brdfx select --n-range 16 256 --scene teapot:sky --max-flip 0.02 --target gfx1100":
     "every candidate rendered at 256 x 256; tests/test_scene.py runs select --scene at "
     "32 x 32 and checks its winner",
 }

@@ -156,6 +156,53 @@ def test_a_mesh_file_is_read_and_its_content_keys_the_cache(tmp_path, gl_context
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "none.obj" in r.stderr
 
 
+def test_the_built_in_teapot_is_newells_seen_from_brdf_explorers_eye(gl_context):
+    from brdfexplorer_export.scene import objects, teapot
+    verts, normals, tris = teapot.teapot()
+    # Newell's extents, y up: spout tip x = 3.434, rim radius 2, lid knob at 3.15
+    lo, hi = verts.min(0), verts.max(0)
+    assert np.allclose(lo, [-3.0, 0.0, -2.0], atol=1e-3)
+    assert np.allclose(hi, [3.434, 3.15, 2.0], atol=1e-3)
+    # every triangle is wound about its own normals, as objects.mesh expects
+    a, b, c = (verts[tris[:, k]] for k in range(3))
+    g = np.cross(b - a, c - a)
+    real = np.linalg.norm(g, axis=1) > 1e-12
+    assert (np.einsum("ij,ij->i", g, normals[tris[:, 0]])[real] > 0).all()
+    gbuf = objects.gbuffer("teapot", 128)
+    # what the camera sees faces it: no normal turned away beyond interpolation's lean
+    assert (gbuf.normal[:, 2] > -0.2).all() and np.median(gbuf.normal[:, 2]) > 0.5
+    assert 0.2 < gbuf.mask.mean() < 0.5
+    bf = load_file(os.path.join(BRDFS, "blinn_phong.brdf"))
+    img = scene.render(bf, scene.Scene(object="teapot", env="sky", size=64, samples=64))
+    assert np.isfinite(img.linear).all() and img.linear[img.mask].mean() > 0
+
+
+def test_a_triangle_seen_from_behind_shows_the_side_that_faces_the_eye(gl_context):
+    from brdfexplorer_export.scene import objects
+    verts = np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]])
+    up = np.tile([0.0, 0.0, 1.0], (3, 1))
+    # wound each way, with the normals of its winding (as read_mesh computes them): the
+    # eye sees one from the front and one from behind, and either way the normal it
+    # is shaded with faces the eye (+z in eye space)
+    for tris, normals in (([[0, 1, 2]], up), ([[0, 2, 1]], -up)):
+        g = objects.mesh(verts, normals, np.array(tris), 32)
+        assert len(g.normal) > 50 and (g.normal[:, 2] > 0.5).all()
+
+
+@pytest.mark.skipif(not os.environ.get("BRDFX_REFERENCE_TEAPOT"),
+                    reason="BRDF Explorer's teapot.obj not here (BRDFX_REFERENCE_TEAPOT)")
+def test_the_built_in_teapot_is_brdf_explorers_teapot_obj(gl_context):
+    from brdfexplorer_export.scene import objects
+    ours = objects.gbuffer("teapot", 256)
+    theirs = objects.gbuffer(os.environ["BRDFX_REFERENCE_TEAPOT"], 256)
+    both = ours.mask & theirs.mask
+    assert both.sum() / (ours.mask | theirs.mask).sum() > 0.99
+    na, nb = (np.zeros((256, 256, 3)) for _ in range(2))
+    na[ours.mask], nb[theirs.mask] = ours.normal, theirs.normal
+    angle = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", na[both], nb[both]), -1, 1)))
+    assert np.median(angle) < 1.0 and np.percentile(angle, 95) < 5.0
+
+
 LAMBERT = ("analytic\n::begin parameters\nfloat q 0 1 1\n::end parameters\n::begin shader\n"
            "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { return vec3(q / 3.14159265); }"
            "\n::end shader\n")

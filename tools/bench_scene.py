@@ -20,16 +20,16 @@ import bench_cli  # noqa: E402
 BLINN = os.path.join(bench_cli.ROOT, "brdfs", "blinn_phong.brdf")
 PAPER = os.path.join(bench_cli.ROOT, "brdfs", "paper_combined.brdf")
 COMMANDS = (
-    ("scene torus:sky 512, 4065 samples",
-     ["scene", BLINN, "--object", "torus", "--env", "sky", "--size", "512",
+    ("scene teapot:sky 512, 4065 samples",
+     ["scene", BLINN, "--object", "teapot", "--env", "sky", "--size", "512",
       "-o", "{out}.png"], 20.0, 1.0),
     ("scene sphere:furnace 512, 4065 samples",
      ["scene", BLINN, "--size", "512", "-o", "{out}.png"], 20.0, 1.0),
-    ("compare torus:sky 512 (+ noise floor)",
-     ["compare", BLINN, PAPER, "--object", "torus", "--env", "sky", "--size", "512",
+    ("compare teapot:sky 512 (+ noise floor)",
+     ["compare", BLINN, PAPER, "--object", "teapot", "--env", "sky", "--size", "512",
       "-o", "{out}.png"], 40.0, 3.0),
-    ("select 16..256 --scene torus:sky 256",
-     ["select", "--n-range", "16", "256", "--scene", "torus:sky", "--max-flip", "0.02",
+    ("select 16..256 --scene teapot:sky 256",
+     ["select", "--n-range", "16", "256", "--scene", "teapot:sky", "--max-flip", "0.02",
       "--target", "gfx1100", "--scene-size", "256"], 60.0, 2.0),
 )
 

@@ -37,7 +37,7 @@ def compute(src: measure.Source, scene: bool = True) -> list[dict]:
 
 
 # the scene of the lit-view claims: the paper's n, on a curved object under a sky
-SCENE = dict(object="torus", env="sky", size=256)
+SCENE = dict(object="teapot", env="sky", size=256)
 SCENE_N = 25.0                  # Figures 5 and 6
 ENERGY_N = (25.0, 100.0, 256.0)
 ENERGY_TOLERANCE = 0.05         # "replaces pow": the same reflected energy within 5 %

@@ -34,7 +34,7 @@ class SceneSpec:
         parts = text.split(":")
         if len(parts) not in (2, 3) or not all(parts):
             raise BrdfxError(f"--scene {text!r}: expected OBJECT:ENV[:LIGHT], e.g. "
-                             "torus:sky or sphere:furnace:ibl")
+                             "teapot:sky or sphere:furnace:ibl")
         light = parts[2] if len(parts) == 3 else "ibl"
         if light not in scene.LIGHTS:
             raise BrdfxError(f"--scene {text!r}: light {light!r} is not "

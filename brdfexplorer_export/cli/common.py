@@ -162,7 +162,7 @@ def add_select_options(p, *, n_range: bool = True) -> None:
     g = p.add_argument_group("the scene as the tolerance")
     g.add_argument("--scene", metavar="OBJECT:ENV[:LIGHT]", default=None,
                    help="judge candidates by their Lit Object image against pow's (e.g. "
-                   "torus:sky, sphere:furnace): FLIP at the n range's ends and middle")
+                   "teapot:sky, sphere:furnace): FLIP at the n range's ends and middle")
     g.add_argument("--max-flip", type=FLIP, default=None, metavar="X",
                    help=f"with --scene: the largest FLIP, in {FLIP.range} (default 0.05)")
     g.add_argument("--flip-stat", choices=("mean", "p99"), default="p99",

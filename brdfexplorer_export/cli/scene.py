@@ -18,8 +18,9 @@ SCENE_SAMPLES = number(1, 65536, integer=True)
 
 def add_scene_options(p) -> None:
     from .. import scene
-    p.add_argument("--object", default="sphere", metavar="sphere|torus|PATH",
-                   help="what is lit: sphere (default), torus, or a mesh file (.obj, .ply, "
+    p.add_argument("--object", default="sphere", metavar="sphere|teapot|torus|PATH",
+                   help="what is lit: sphere (default), teapot (Newell's, built in), "
+                   "torus, or a mesh file (.obj, .ply, "
                    ".stl ... through trimesh; scaled to fit [-1, 1] as BRDF Explorer's "
                    "unitize does)")
     p.add_argument("--light", choices=scene.LIGHTS, default="ibl",
@@ -196,7 +197,9 @@ def _figure(items, sc, out, force) -> None:
         ax.imshow(img.display(), interpolation="nearest")
         ax.set_title(os.path.basename(path), fontsize=10)
         ax.axis("off")
-    fig.suptitle(f"Lit Object: {sc.describe()}", fontsize=10)
+    # one line under one picture is too long for its width: wrapped there
+    title = f"Lit Object: {sc.describe()}"
+    fig.suptitle(title.replace(", ", ",\n", 1) if len(items) == 1 else title, fontsize=10)
     plots.save(fig, out, force)
 
 
@@ -229,7 +232,7 @@ def _compare_figure(ref, test, flip_map, files, sc, report, out, force) -> None:
 
 
 # ------------------------------------------------------------------ the demo's scene
-DEMO_SCENE = dict(object="torus", env="sky", size=256)
+DEMO_SCENE = dict(object="teapot", env="sky", size=256)
 DEMO_N = (25.0, 100.0, 256.0)
 DEMO_MAX_FLIP = 0.02
 
@@ -242,7 +245,7 @@ def demo_outputs(out_dir) -> list[str]:
 
 def demo_step(out_dir, args, plan) -> list[str]:
     """pow, the paper's combined lobe and the lobe the scene chooses (select --scene
-    over n 25 .. 256 on the first GPU compiler target, else opcount) on the torus
+    over n 25 .. 256 on the first GPU compiler target, else opcount) on the teapot
     under the sky at n = 25, 100, 256, with FLIP maps against pow."""
     import os
     from .. import outputs, scene
@@ -255,7 +258,7 @@ def demo_step(out_dir, args, plan) -> list[str]:
                                                            "paper_combined.brdf"))
     counted = [t for t in targets_mod.parse(None).names if t != "llvmpipe"]
     target = counted[0] if counted else "opcount"
-    spec = scene_judge.SceneSpec("torus", "sky")
+    spec = scene_judge.SceneSpec(DEMO_SCENE["object"], DEMO_SCENE["env"])
     sel = choose.select(DEMO_N[0], DEMO_N[-1], targets=targets_mod.parse([target]),
                         scene=(spec, DEMO_MAX_FLIP, "p99", 64, scene.TOTAL_SAMPLES),
                         progress=None)

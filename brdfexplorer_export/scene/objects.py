@@ -3,9 +3,9 @@ eye-space normal there (a G-buffer), for BRDF Explorer's orthographic camera.
 
 The sphere is exact (a unit sphere fills [-1, 1]^2, as BRDF Explorer's unitized
 sphere.obj does; seen along the view axis, its look angles do not matter). The torus
-is a mesh, scaled to fit [-1, 1] as `unitize` scales every mesh, seen from BRDF
-Explorer's eye (lookTheta 1.57, lookPhi -0.85, at distance 25) and rasterized by Mesa
-with a depth test; its normals are the smooth vertex normals, interpolated.
+and the teapot (scene/teapot.py) are meshes, scaled to fit [-1, 1] as `unitize` scales
+every mesh, seen from BRDF Explorer's eye (lookTheta 1.57, lookPhi -0.85, at distance
+25) and rasterized by Mesa with a depth test; normals are interpolated vertex normals.
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-BUILT_IN = ("sphere", "torus")
+BUILT_IN = ("sphere", "teapot", "torus")
 LOOK_THETA, LOOK_PHI, EYE_DISTANCE = 1.57, -0.85, 25.0
 
 
@@ -34,6 +34,9 @@ def gbuffer(name: str, size: int) -> GBuffer:
         return sphere(size)
     if name == "torus":
         return mesh(*torus(), size)
+    if name == "teapot":
+        from .teapot import teapot
+        return mesh(*teapot(), size)
     return mesh(*read_mesh(name), size)
 
 
@@ -61,7 +64,7 @@ def read_mesh(path: str):
     from ..errors import BrdfxError
     ext = os.path.splitext(path)[1].lower()
     if ext not in MESH_FORMATS:
-        raise BrdfxError(f"--object: not sphere, torus or a mesh file "
+        raise BrdfxError(f"--object: not {', '.join(BUILT_IN)} or a mesh file "
                          f"({', '.join(MESH_FORMATS)})", path)
     data = read_bytes(path, 256 << 20)
     try:
@@ -125,8 +128,9 @@ def torus(major: float = 1.0, minor: float = 0.45, nu: int = 96, nv: int = 48):
     b = ((i + 1) % nu) * nv + j
     c = ((i + 1) % nu) * nv + (j + 1) % nv
     d = i * nv + (j + 1) % nv
-    tris = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
-                           np.stack([a, c, d], -1).reshape(-1, 3)])
+    # wound counter-clockwise about the outward normal, as objects.mesh expects
+    tris = np.concatenate([np.stack([a, c, b], -1).reshape(-1, 3),
+                           np.stack([a, d, c], -1).reshape(-1, 3)])
     # tilted 60 deg about x, so the camera (nearly level) sees its hole
     c, s = math.cos(math.radians(60)), math.sin(math.radians(60))
     tilt = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
@@ -171,7 +175,12 @@ void main() {
 _FRAG = """#version 330
 in vec3 v_normal;
 out vec4 colour;
-void main() { colour = vec4(normalize(v_normal), 1.0); }
+// A triangle seen from behind shows its other side: the normal turned to the eye
+// (a mesh's normals agree with its winding: read_mesh computes them from it).
+void main() {
+    vec3 n = normalize(v_normal);
+    colour = vec4(gl_FrontFacing ? n : -n, 1.0);
+}
 """
 
 
