@@ -44,6 +44,32 @@ def builtin(name: str, d: np.ndarray) -> np.ndarray:
     return np.where((d @ _SUN > 0.99862953)[..., None], np.array([60.0, 56.0, 48.0]), sky)
 
 
+# The built-ins as GLSL functions of an eye-space direction d (the scene's shader and
+# the page's both use them; builtin() above is the same in NumPy):
+# - furnace: 1 everywhere (the white furnace test: a pixel shows the lobe's
+#   directional albedo);
+# - spot: 20 inside a cone of half-angle 10 deg around (0.5, 0.7, 0.5), else 0.05;
+# - sky: a horizon-to-zenith blue gradient over the upper half (y up in eye space),
+#   a dim grey ground, and a sun of radius 3 deg.
+GLSL = {
+    "furnace": "vec3 brdfx_env(vec3 d) { return vec3(1.0); }\n",
+    "spot": """vec3 brdfx_env(vec3 d) {
+    return dot(normalize(d), normalize(vec3(0.5, 0.7, 0.5))) > 0.98480775 ? vec3(20.0)
+                                                                           : vec3(0.05);
+}
+""",
+    "sky": """vec3 brdfx_env(vec3 d) {
+    d = normalize(d);
+    vec3 sun = normalize(vec3(-0.3, 0.8, 0.5));
+    if (dot(d, sun) > 0.99862953) return vec3(60.0, 56.0, 48.0);
+    if (d.y < 0.0) return vec3(0.18, 0.17, 0.16);
+    float t = sqrt(d.y);
+    return mix(vec3(0.9, 0.95, 1.0), vec3(0.25, 0.45, 0.9), t);
+}
+""",
+}
+
+
 def cube_point(u, v) -> np.ndarray:
     """The unnormalised cube point of (u, v) on the strip."""
     u, v = np.asarray(u, np.float64), np.asarray(v, np.float64)

@@ -2,12 +2,7 @@
 of that pixel's samples through the file's BRDF (its snippet inserted as BRDF
 Explorer inserts it: the parameters as uniforms, then the shader text).
 
-Built-in environments, as GLSL functions of an eye-space direction d:
-- furnace: 1 everywhere (the white furnace test: a pixel shows the lobe's
-  directional albedo);
-- spot: 20 inside a cone of half-angle 10 deg around (0.5, 0.7, 0.5), else 0.05;
-- sky: a horizon-to-zenith blue gradient over the upper half (y up in eye space),
-  a dim grey ground, and a sun of radius 3 deg.
+The built-in environments are GLSL functions of an eye-space direction (env.GLSL).
 """
 from __future__ import annotations
 
@@ -19,26 +14,6 @@ from ..backends import gl
 from ..brdf import frame
 from ..errors import BrdfxError
 from . import env as envs
-
-ENVS = ("furnace", "spot", "sky")
-
-_ENV_GLSL = {
-    "furnace": "vec3 brdfx_env(vec3 d) { return vec3(1.0); }\n",
-    "spot": """vec3 brdfx_env(vec3 d) {
-    return dot(normalize(d), normalize(vec3(0.5, 0.7, 0.5))) > 0.98480775 ? vec3(20.0)
-                                                                           : vec3(0.05);
-}
-""",
-    "sky": """vec3 brdfx_env(vec3 d) {
-    d = normalize(d);
-    vec3 sun = normalize(vec3(-0.3, 0.8, 0.5));
-    if (dot(d, sun) > 0.99862953) return vec3(60.0, 56.0, 48.0);
-    if (d.y < 0.0) return vec3(0.18, 0.17, 0.16);
-    float t = sqrt(d.y);
-    return mix(vec3(0.9, 0.95, 1.0), vec3(0.25, 0.45, 0.9), t);
-}
-""",
-}
 
 _HEAD = f"""#version 430
 layout(local_size_x = {gl.LOCAL_SIZE}) in;
@@ -61,8 +36,9 @@ layout(std430, binding = 5) readonly buffer BrdfxPdf {{ float brdfx_pdf[]; }};
 #endif
 """
 
-_TAIL = """
-uint brdfx_hash(uint x, uint y)
+# BRDF Explorer's sample sequence and cube points, in GLSL that both GL 4.3 and GLSL
+# ES 3.00 (the page's lit object, views/web) compile
+SEQUENCE = """uint brdfx_hash(uint x, uint y)
 {
     uint seed = (x * 1664525u + y + 1013904223u) * 1664525u;
     seed ^= seed >> 11u;
@@ -73,7 +49,13 @@ uint brdfx_hash(uint x, uint y)
 }
 float brdfx_radical_inverse(uint b)
 {
-    return float(bitfieldReverse(b)) * 2.3283064365386963e-10;
+    // the bits reversed by swaps (GLSL ES 3.00, for the page, has no bitfieldReverse)
+    b = (b << 16u) | (b >> 16u);
+    b = ((b & 0x00ff00ffu) << 8u) | ((b & 0xff00ff00u) >> 8u);
+    b = ((b & 0x0f0f0f0fu) << 4u) | ((b & 0xf0f0f0f0u) >> 4u);
+    b = ((b & 0x33333333u) << 2u) | ((b & 0xccccccccu) >> 2u);
+    b = ((b & 0x55555555u) << 1u) | ((b & 0xaaaaaaaau) >> 1u);
+    return float(b) * 2.3283064365386963e-10;
 }
 vec3 brdfx_cube_point(float u, float v)
 {
@@ -88,7 +70,9 @@ vec3 brdfx_cube_point(float u, float v)
     if (face == 4) return vec3(s, t, 1.0);
     return vec3(-s, t, -1.0);
 }
-#if BRDFX_TABLE
+"""
+
+_TAIL = SEQUENCE + """#if BRDFX_TABLE
 vec3 brdfx_texel(float u, float v)
 {
     int c = min(int(u * float(6 * brdfx_face)), 6 * brdfx_face - 1);
@@ -270,7 +254,7 @@ def source(bfs, ibl: bool, env: str, table: bool = False, importance: bool = Fal
     step = ("        mid = (lo + hi) / 2;\n        if (hi - lo > 1) { if (brdfx_cdf[base + mid] "
             "<= x) lo = mid; else hi = mid; }\n")
     steps = (lambda n: step * max(1, math.ceil(math.log2(n))))   # noqa: E731
-    tail = ("" if table else _ENV_GLSL[env]) + (
+    tail = ("" if table else envs.GLSL[env]) + (
         _TAIL.replace("BRDFX_SEARCH_COLUMNS\n", steps(6 * face))
         .replace("BRDFX_SEARCH_ROWS\n", steps(face))
         .replace("BRDFX_EACH_SAMPLE\n", each).replace("BRDFX_EACH_LIGHT\n", light)

@@ -35,9 +35,18 @@ def _asset(name: str) -> str:
     return resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
+def scene_glsl() -> str:
+    """The lit object's environments and sample sequence, as the scene renders them."""
+    from ...scene import env, shader
+    envs = "".join(env.GLSL[k].replace("brdfx_env(", f"brdfx_env_{k}(") for k in
+                   ("furnace", "spot", "sky"))
+    return envs + shader.SEQUENCE
+
+
 def fragment_shader(es: glsles.Emitted) -> str:
     """The complete WebGL2 fragment shader of one file: its printed code + view.frag."""
     main = (_asset("view.frag").replace("BRDFX_INIT", glsles.INIT)
+            .replace("BRDFX_SCENE_GLSL", scene_glsl())
             .replace("BRDFX_ENTRY", es.entry).replace("BRDFX_LOOPED", es.looped()))
     return glsles.HEADER + es.uniform_block + es.source + main
 
@@ -85,6 +94,21 @@ def _translated(path: str) -> dict:
             "loopCap": es.loop_cap}
 
 
+def teapot_data() -> dict:
+    """The built-in teapot for the page's lit object, as brdfx scene draws it: eye-space
+    positions (unitized, seen from BRDF Explorer's eye), eye-space normals, triangles
+    (base64 float32, float32, uint16)."""
+    import numpy as np
+    from ...scene import objects, teapot
+    verts, normals, tris = teapot.teapot()
+    view = objects.view_matrix()
+    eye = objects.unitize(verts) @ view[:3, :3].T + view[:3, 3]
+    normals = normals @ view[:3, :3].T
+    b64 = (lambda a, t: base64.b64encode(np.ascontiguousarray(a, t).tobytes()).decode())
+    return {"positions": b64(eye, "<f4"), "normals": b64(normals, "<f4"),
+            "triangles": b64(tris, "<u2"), "eyeDistance": objects.EYE_DISTANCE}
+
+
 def page_data(paths) -> dict:
     files = [file_data(p, n) for p, n in zip(paths, display_names(paths))]
     # a page that cannot draw is an error now; glslang's checks (a process each) run
@@ -102,7 +126,8 @@ def page_data(paths) -> dict:
                      "slice": geometry.SLICE,
                      "sphereMargin": geometry.SPHERE_MARGIN,
                      "sphereBackground": geometry.SPHERE_BACKGROUND,
-                     "lobeGrid": list(LOBE_GRID)},
+                     "lobeGrid": list(LOBE_GRID),
+                     "teapot": teapot_data()},
     }
 
 

@@ -8,14 +8,15 @@
   const COLORS = DATA.colors;
   const RESERVED = new Set(["file", "view", "theta_in", "phi_in", "channel", "log",
     "ndotl", "exposure", "gamma", "size", "dump", "lose", "overlay", "thetaD",
-    "thetaH", "phiD"]);    // (no parameter has BRDF Explorer's names thetaD, thetaH: file.py)
+    "thetaH", "phiD", "object", "light", "env"]);    // (no parameter has BRDF Explorer's names thetaD, thetaH: file.py)
   const VIEWS = ["all", "polar", "cartesian", "theta_h", "theta_d", "sphere", "lobe",
-    "albedo", "slice", "overlay"];
+    "albedo", "slice", "object", "overlay"];
   const TITLES = { polar: "polar plot", cartesian: "cartesian plot (theta_V)",
     theta_h: "theta_H plot (at theta_D)", theta_d: "theta_D plot (at theta_H)",
     slice: "image slice (theta_H across, theta_D down, at phi_D)",
     sphere: "lit sphere", lobe: "3D lobe (drag to turn)",
-    albedo: "albedo (against theta_L)" };
+    albedo: "albedo (against theta_L)",
+    object: "lit object (image-based light, BRDF Explorer's samples)" };
   const hash = new URLSearchParams(location.hash.slice(1));
   const DUMP = hash.get("dump") === "1";
   let VIEW = VIEWS.includes(hash.get("view")) ? hash.get("view") : "all";
@@ -130,6 +131,7 @@
     simulated = null;
     const err = initGL();
     if (err) { pageStatus.textContent = err; return; }
+    if (SCENE.strip) uploadStrip(SCENE.strip);
     pending.length = 0;
     for (const f of files) f.queued = false;
     for (const f of files) if (f.shown && f.status !== "failed") queue(f);
@@ -718,6 +720,9 @@
     }
     const over = files.filter(f => f.overlay).map(f => f.d.name);
     if (!(over.length === 1 && over[0] === focus.d.name)) h.set("overlay", over.join(","));
+    if (SCENE.object !== "sphere") h.set("object", SCENE.object);
+    if (SCENE.light !== "ibl") h.set("light", SCENE.light);
+    if (SCENE.env !== "furnace" && SCENE.env !== "file") h.set("env", SCENE.env);
     for (const k of ["dump", "size"]) if (hash.has(k)) h.set(k, hash.get(k));
     history.replaceState(null, "", "#" + h.toString());
   }
@@ -811,9 +816,10 @@
     const lobe = el("canvas", { class: "lobe" });
     const figs = {};
     const albedo = el("canvas", { class: "albedo" });
+    const object = el("canvas", { class: "object", width: String(SIZE), height: String(SIZE) });
     for (const [name, c] of [["polar", polar], ["cartesian", cartesian],
       ["theta_h", thetaH], ["theta_d", thetaD], ["sphere", sphere], ["lobe", lobe],
-      ["albedo", albedo], ["slice", slice]]) {
+      ["albedo", albedo], ["slice", slice], ["object", object]]) {
       const fig = el("figure", { class: "view", "data-view": name });
       fig.appendChild(el("figcaption", {}, TITLES[name]));
       fig.appendChild(c);
@@ -887,7 +893,7 @@
       drawLobe(f);
     });
     f.dom = { root, status, log, polar, cartesian, thetaH, thetaD, sphere, lobe, albedo,
-      slice, figs };
+      slice, object, figs };
     if (!f.shown) root.classList.add("hidden");
     main.appendChild(root);
   }
@@ -959,6 +965,8 @@
     f.dom.root.setAttribute("data-nonfinite", nan);
     f.draws = (f.draws || 0) + 1;
     f.dom.root.setAttribute("data-draws", String(f.draws));
+    resetObject(f);
+    if (objectWanted(f)) refineObject(f);      // its first picture now, the rest later
   }
 
   function step() {
@@ -979,7 +987,7 @@
     }
     drawOverlay();
     if (pending.length) timer = setTimeout(step, 0);
-    else report();
+    else { report(); refineSoon(); }
   }
 
   function drawAlbedoOf(f) {
@@ -987,6 +995,359 @@
     f.dom.figs.albedo.querySelector(".words").textContent = "x: theta_L in degrees; " +
       "the integral of the plotted value \u00D7 cos theta_V over V (dashed: 1, " +
       "energy kept)";
+  }
+
+  // ---------------------------------------------------------------- the lit object
+  // BRDF Explorer's Lit Object view as `brdfx scene` renders it (scene/): the object's
+  // eye-space normals (the sphere exact, the teapot rasterized here from brdfx's
+  // tessellation), then BRDF Explorer's 271 passes of 15 samples, a few passes per
+  // draw (1, 2, 4 .. 32), summed here, so the picture refines and the page stays live.
+  const OBJECTS = ["sphere", "teapot"], LIGHTS = ["ibl", "directional"],
+    ENVS = ["furnace", "spot", "sky"], PASSES = 271, PER_PASS = 15;
+  const SCENE = {
+    object: OBJECTS.includes(hash.get("object")) ? hash.get("object") : "sphere",
+    light: LIGHTS.includes(hash.get("light")) ? hash.get("light") : "ibl",
+    env: ENVS.includes(hash.get("env")) ? hash.get("env") : "furnace",
+    strip: null, stripName: null };
+  let gbuffers = new Map();
+
+  function bytesOf(text, T) {
+    const bin = atob(text), u = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) u[i] = bin.charCodeAt(i);
+    return new T(u.buffer);
+  }
+  function gbuffer() {       // RGBA32F: the normal, w = 1 where covered; GL row 0 at the bottom
+    const key = SCENE.object + ":" + SIZE;
+    if (!gbuffers.has(key)) {
+      gbuffers.set(key, SCENE.object === "sphere" ? sphereNormals(SIZE) : rasterTeapot(SIZE));
+    }
+    return gbuffers.get(key);
+  }
+  function sphereNormals(n) {        // objects.sphere
+    const out = new Float32Array(n * n * 4);
+    for (let y = 0; y < n; y++) {
+      for (let x = 0; x < n; x++) {
+        const px = (x + 0.5) / n * 2 - 1, py = (y + 0.5) / n * 2 - 1, r2 = px * px + py * py;
+        if (r2 < 1) out.set([px, py, Math.sqrt(1 - r2), 1], 4 * (y * n + x));
+      }
+    }
+    return out;
+  }
+  const TEAPOT_VS = "#version 300 es\nlayout(location = 0) in vec3 p;\n" +
+    "layout(location = 1) in vec3 nrm;\nout vec3 v_n;\nvoid main() {\n    v_n = nrm;\n" +
+    "    gl_Position = vec4(p.xy, (-p.z - " + GEO.teapot.eyeDistance.toFixed(1) +
+    ") / 2.0, 1.0);\n}\n";
+  // a triangle seen from behind shows the side that faces the eye (objects.mesh)
+  const TEAPOT_FS = "#version 300 es\nprecision highp float;\nin vec3 v_n;\nout vec4 c;\n" +
+    "void main() {\n    vec3 n = normalize(v_n);\n    c = vec4(gl_FrontFacing ? n : -n, 1.0);\n}\n";
+  function rasterTeapot(n) {         // objects.mesh: the nearest surface's normal
+    const T = GEO.teapot, made = [];
+    const shader = (kind, text) => {
+      const s = gl.createShader(kind);
+      gl.shaderSource(s, text);
+      gl.compileShader(s);
+      made.push(() => gl.deleteShader(s));
+      return s;
+    };
+    const prog = gl.createProgram();
+    gl.attachShader(prog, shader(gl.VERTEX_SHADER, TEAPOT_VS));
+    gl.attachShader(prog, shader(gl.FRAGMENT_SHADER, TEAPOT_FS));
+    gl.linkProgram(prog);
+    if (!gl.getProgramParameter(prog, gl.LINK_STATUS)) {
+      throw new Error("the teapot's shader did not link: " + gl.getProgramInfoLog(prog));
+    }
+    const vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    for (const [loc, data] of [[0, T.positions], [1, T.normals]]) {
+      const buf = gl.createBuffer();
+      gl.bindBuffer(gl.ARRAY_BUFFER, buf);
+      gl.bufferData(gl.ARRAY_BUFFER, bytesOf(data, Float32Array), gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(loc);
+      gl.vertexAttribPointer(loc, 3, gl.FLOAT, false, 0, 0);
+      made.push(() => gl.deleteBuffer(buf));
+    }
+    const tris = bytesOf(T.triangles, Uint16Array), ibo = gl.createBuffer();
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ibo);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, tris, gl.STATIC_DRAW);
+    const tex = gl.createTexture(), depth = gl.createRenderbuffer(),
+      fbo = gl.createFramebuffer();
+    gl.bindTexture(gl.TEXTURE_2D, tex);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, n, n, 0, gl.RGBA, gl.FLOAT, null);
+    gl.bindRenderbuffer(gl.RENDERBUFFER, depth);
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT24, n, n);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, depth);
+    gl.viewport(0, 0, n, n);
+    gl.clearColor(0, 0, 0, 0);
+    gl.clearDepth(1);
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+    gl.enable(gl.DEPTH_TEST);
+    gl.depthFunc(gl.LESS);
+    gl.useProgram(prog);
+    gl.drawElements(gl.TRIANGLES, tris.length, gl.UNSIGNED_SHORT, 0);
+    gl.disable(gl.DEPTH_TEST);
+    const out = new Float32Array(n * n * 4);
+    gl.readPixels(0, 0, n, n, gl.RGBA, gl.FLOAT, out);
+    gl.bindVertexArray(null);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    for (const k of made) k();
+    gl.deleteBuffer(ibo);
+    gl.deleteVertexArray(vao);
+    gl.deleteProgram(prog);
+    gl.deleteTexture(tex);
+    gl.deleteRenderbuffer(depth);
+    gl.deleteFramebuffer(fbo);
+    for (let k = 0; k < n * n; k++) {
+      const o = 4 * k;
+      if (out[o + 3] > 0.5) {
+        const len = Math.hypot(out[o], out[o + 1], out[o + 2]) || 1;
+        out[o] /= len; out[o + 1] /= len; out[o + 2] /= len; out[o + 3] = 1;
+      } else {
+        out[o] = out[o + 1] = out[o + 2] = out[o + 3] = 0;
+      }
+    }
+    return out;
+  }
+
+  // A Radiance .hdr (RGBE, flat or run-length encoded, -Y H +X W), as OpenImageIO reads it
+  function parseHDR(buf) {
+    const b = new Uint8Array(buf);
+    let i = 0;
+    const line = () => {
+      let s = "";
+      while (i < b.length && b[i] !== 10 && s.length < 4096) s += String.fromCharCode(b[i++]);
+      i++;
+      return s;
+    };
+    if (!line().startsWith("#?")) throw new Error("not a Radiance .hdr file");
+    for (;;) {
+      if (i >= b.length) throw new Error("the .hdr header does not end");
+      const l = line();
+      if (l === "") break;
+      if (l.startsWith("FORMAT=") && l !== "FORMAT=32-bit_rle_rgbe") {
+        throw new Error("unsupported .hdr " + l);
+      }
+    }
+    const m = /^-Y (\d+) \+X (\d+)$/.exec(line());
+    if (!m) throw new Error("unsupported .hdr orientation (only -Y H +X W)");
+    const h = +m[1], w = +m[2];
+    if (!(w > 0 && h > 0 && w * h <= (1 << 24))) throw new Error("the .hdr is empty or too large");
+    const out = new Float32Array(w * h * 3), scan = new Uint8Array(w * 4);
+    const damaged = () => new Error("the .hdr file is damaged or cut short");
+    for (let y = 0; y < h; y++) {
+      if (w >= 8 && w < 32768 && b[i] === 2 && b[i + 1] === 2 && ((b[i + 2] << 8) | b[i + 3]) === w) {
+        i += 4;
+        for (let c = 0; c < 4; c++) {
+          for (let x = 0; x < w;) {
+            let n = b[i++];
+            if (n > 128) {
+              n -= 128;
+              if (x + n > w || i >= b.length) throw damaged();
+              const v = b[i++];
+              for (let k = 0; k < n; k++) scan[4 * (x++) + c] = v;
+            } else {
+              if (n === 0 || x + n > w || i + n > b.length) throw damaged();
+              for (let k = 0; k < n; k++) scan[4 * (x++) + c] = b[i++];
+            }
+          }
+        }
+      } else {
+        if (i + 4 * w > b.length) throw damaged();
+        scan.set(b.subarray(i, i + 4 * w));
+        i += 4 * w;
+      }
+      for (let x = 0; x < w; x++) {
+        const e = scan[4 * x + 3], f = e ? Math.pow(2, e - 136) : 0;
+        for (let c = 0; c < 3; c++) out[3 * (y * w + x) + c] = scan[4 * x + c] * f;
+      }
+    }
+    return { w, h, data: out };
+  }
+  function cubePoint(u, v) {         // env.cube_point
+    const fu = u * 6, face = Math.min(Math.floor(fu), 5), s = (fu - Math.floor(fu)) * 2 - 1,
+      t = v * 2 - 1;
+    return [[1, t, -s], [-1, t, s], [s, 1, -t], [s, -1, t], [s, t, 1], [-s, t, -1]][face];
+  }
+  function latlongStrip(img) {        // env.Environment.strip of a lat-long image
+    const F = Math.max(16, Math.min(512, Math.floor(img.w / 4))), W = 6 * F;
+    const out = new Float32Array(W * F * 4), { w, h, data } = img;
+    for (let r = 0; r < F; r++) {
+      for (let c = 0; c < W; c++) {
+        const p = cubePoint((c + 0.5) / W, (r + 0.5) / F), len = Math.hypot(p[0], p[1], p[2]);
+        const d = p.map(x => x / len);
+        const u = (0.5 + Math.atan2(d[0], -d[2]) / (2 * Math.PI)) * w - 0.5;
+        const v = Math.acos(Math.max(-1, Math.min(1, d[1]))) / Math.PI * h - 0.5;
+        const x0 = Math.floor(u), y0 = Math.floor(v), fx = u - x0, fy = v - y0;
+        const ya = Math.max(0, Math.min(h - 1, y0)), yb = Math.max(0, Math.min(h - 1, y0 + 1));
+        const xa = ((x0 % w) + w) % w, xb = (((x0 + 1) % w) + w) % w;
+        for (let ch = 0; ch < 3; ch++) {
+          const at = (yy, xx) => data[3 * (yy * w + xx) + ch];
+          const top = at(ya, xa) * (1 - fx) + at(ya, xb) * fx;
+          const bottom = at(yb, xa) * (1 - fx) + at(yb, xb) * fx;
+          out[4 * (r * W + c) + ch] = top * (1 - fy) + bottom * fy;
+        }
+        out[4 * (r * W + c) + 3] = 1;
+      }
+    }
+    return { W, F, data: out };
+  }
+  function uploadStrip(strip) {
+    if (!shared.strip) shared.strip = gl.createTexture();
+    gl.activeTexture(gl.TEXTURE1);
+    gl.bindTexture(gl.TEXTURE_2D, shared.strip);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, strip.W, strip.F, 0, gl.RGBA, gl.FLOAT,
+      strip.data);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.activeTexture(gl.TEXTURE0);
+  }
+
+  function objectWanted(f) {
+    return f.shown && f.status === "ok" && (VIEW === "all" || VIEW === "object");
+  }
+  function resetObject(f) {
+    f.obj = null;
+    f.dom.root.setAttribute("data-object-done", "0");
+  }
+  // One more draw of f's lit object; true when it has all its samples.
+  function refineObject(f) {
+    const n = SIZE, ibl = SCENE.light === "ibl";
+    if (!f.obj) f.obj = { sum: new Float64Array(n * n * 3), passes: 0, chunk: 1, n, done: false };
+    const o = f.obj, todo = ibl ? Math.min(o.chunk, PASSES - o.passes) : 1;
+    if (SCENE.env === "file" && shared.strip) {
+      gl.activeTexture(gl.TEXTURE1);
+      gl.bindTexture(gl.TEXTURE_2D, shared.strip);
+      gl.activeTexture(gl.TEXTURE0);
+    }
+    const out = run(f, n, n, { brdfx_mode: ["i", ibl ? 3 : 4], brdfx_size: ["f", n],
+      brdfx_first: ["i", o.passes], brdfx_passes: ["i", todo],
+      brdfx_env: ["i", SCENE.env === "file" ? 3 : ENVS.indexOf(SCENE.env)],
+      brdfx_strip: ["i", 1], brdfx_L: ["v", dir(deg(f.theta), deg(f.phi))] }, gbuffer());
+    if (looped(out)) {
+      fail(f, "a loop did not finish within " + f.d.loopCap + " iterations on the lit " +
+        "object (GLSL loops must end)");
+      return true;
+    }
+    for (let k = 0; k < n * n; k++) {
+      for (let c = 0; c < 3; c++) o.sum[3 * k + c] += out[4 * k + c];
+    }
+    o.passes += todo;
+    o.chunk = Math.min(2 * o.chunk, 32);
+    o.done = !ibl || o.passes >= PASSES;
+    o.samples = ibl ? o.passes * PER_PASS : 1;
+    drawObject(f);
+    return o.done;
+  }
+  function objectLinear(f) {        // (n x n x 3) linear light, row 0 at the top
+    const o = f.obj, n = o.n, lin = new Float32Array(n * n * 3);
+    for (let r = 0; r < n; r++) {
+      for (let x = 0; x < n; x++) {
+        const src = 3 * ((n - 1 - r) * n + x), dst = 3 * (r * n + x);
+        for (let c = 0; c < 3; c++) lin[dst + c] = o.sum[src + c] / o.samples;
+      }
+    }
+    return lin;
+  }
+  function drawObject(f) {          // scene.to_display: x 2^exposure, ^(1/gamma)
+    const o = f.obj, n = o.n, lin = objectLinear(f), canvas = f.dom.object;
+    canvas.width = n; canvas.height = n;
+    const ctx = canvas.getContext("2d"), img = ctx.createImageData(n, n), k = Math.pow(2, f.exposure);
+    for (let p = 0; p < n * n; p++) {
+      for (let c = 0; c < 3; c++) {
+        const v = lin[3 * p + c] * k;
+        img.data[4 * p + c] = Math.round(255 * Math.pow(Math.min(1, Math.max(0,
+          isNaN(v) ? 0 : v)), 1 / f.gamma));
+      }
+      img.data[4 * p + 3] = 255;
+    }
+    ctx.putImageData(img, 0, 0);
+    const what = SCENE.light === "ibl" ? (SCENE.env === "file" ? SCENE.stripName : SCENE.env) +
+      " environment, " + o.samples + " of " + PASSES * PER_PASS + " samples" :
+      "directional light at theta " + num(f.theta) + ", phi " + num(f.phi) + " deg";
+    f.dom.figs.object.querySelector(".words").textContent = SCENE.object + ", " + what +
+      ", " + n + " \u00D7 " + n + "; exposure and gamma as the sphere's";
+    f.dom.root.setAttribute("data-object-samples", String(o.samples));
+    if (o.done) {
+      if (DUMP) {
+        let bin = "";
+        const bytes = new Uint8Array(lin.buffer);
+        for (let i = 0; i < bytes.length; i += 8192) {
+          bin += String.fromCharCode.apply(null, bytes.subarray(i, i + 8192));
+        }
+        f.dom.root.setAttribute("data-object", btoa(bin));
+        f.dom.root.setAttribute("data-object-size", String(n));
+      }
+      f.dom.root.setAttribute("data-object-done", "1");
+    }
+  }
+  let refineTimer = null;
+  function refineSoon() {
+    if (refineTimer === null) refineTimer = setTimeout(refineStep, 0);
+  }
+  function refineStep() {            // the least refined shown file first
+    refineTimer = null;
+    if (pending.length || !gl || gl.isContextLost()) return;   // step() comes back here
+    const todo = files.filter(f => objectWanted(f) && !(f.obj && f.obj.done));
+    if (!todo.length) return;
+    const f = todo.reduce((a, b) => ((a.obj ? a.obj.passes : 0) <= (b.obj ? b.obj.passes : 0)
+      ? a : b));
+    try {
+      refineObject(f);
+    } catch (e) {
+      if (!gl.isContextLost() && f.status !== "failed") fail(f, "the lit object failed: " + e.message);
+    }
+    refineSoon();
+  }
+  function sceneChanged() {
+    for (const f of files) if (f.dom) resetObject(f);
+    writeHash();
+    for (const f of files) if (objectWanted(f)) { try { refineObject(f); } catch (e) { fail(f, e.message); } }
+    refineSoon();
+  }
+  function buildSceneControls() {
+    const header = document.querySelector("header");
+    const box = el("span", { id: "brdfx-scene" });
+    const pick = (label, options, key) => {
+      const lab = el("label", {}, label + " ");
+      const s = el("select", { "data-scene": key });
+      for (const o of options) s.appendChild(el("option", { value: o }, o));
+      s.value = SCENE[key];
+      s.addEventListener("change", () => {
+        if (s.value === "file\u2026") { s.value = SCENE[key]; file.click(); return; }
+        SCENE[key] = s.value;
+        sceneChanged();
+      });
+      lab.appendChild(s);
+      box.appendChild(lab);
+      box.appendChild(document.createTextNode(" "));
+      return s;
+    };
+    pick("object", OBJECTS, "object");
+    pick("light", LIGHTS, "light");
+    const envSelect = pick("env", ENVS.concat(["file\u2026"]), "env");
+    const file = el("input", { type: "file", accept: ".hdr", class: "hidden", id: "brdfx-env-file" });
+    file.addEventListener("change", () => {
+      const got = file.files && file.files[0];
+      if (!got) return;
+      got.arrayBuffer().then(buf => {
+        const strip = latlongStrip(parseHDR(buf));
+        uploadStrip(strip);
+        SCENE.strip = strip;
+        SCENE.stripName = got.name;
+        SCENE.env = "file";
+        if (![...envSelect.options].some(o => o.value === "file")) {
+          envSelect.insertBefore(el("option", { value: "file" }, got.name), envSelect.lastChild);
+        } else {
+          envSelect.querySelector("option[value='file']").textContent = got.name;
+        }
+        envSelect.value = "file";
+        pageStatus.textContent = "environment " + got.name + ": " + strip.F + " texels a face side";
+        sceneChanged();
+      }).catch(e => { pageStatus.textContent = got.name + ": " + e.message; });
+    });
+    box.appendChild(file);
+    header.appendChild(box);
   }
 
   // a file's own views, each at its own scale
@@ -1034,10 +1395,11 @@
       const side = single ? Math.min(w, tall) : w;
       f.dom.sphere.style.width = f.dom.sphere.style.height = side + "px";
       f.dom.slice.style.width = f.dom.slice.style.height = side + "px";   // scaled up
+      f.dom.object.style.width = f.dom.object.style.height = side + "px";
       f.dom.slice.style.imageRendering = "pixelated";
       for (const fig of Object.values(f.dom.figs)) fig.style.width = (w + 2) + "px";
       f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere" &&
-        VIEW !== "slice");
+        VIEW !== "slice" && VIEW !== "object");
       f.dom.root.classList.toggle("hidden", !f.shown || VIEW === "overlay");
       if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); drawAlbedoOf(f); }
     }
@@ -1046,6 +1408,7 @@
     oc.width = VIEW === "overlay" ? wide - 20 : Math.min(470, wide - 20);
     oc.height = Math.round(oc.width * 0.6);
     drawOverlay();
+    refineSoon();
   }
 
   function report() {
@@ -1058,6 +1421,7 @@
 
   // ---------------------------------------------------------------- start
   for (const f of files) build(f);
+  buildSceneControls();
   buildOverlayLegend();
   markFocus();
   const viewSelect = document.getElementById("brdfx-view");
