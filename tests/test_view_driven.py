@@ -130,7 +130,8 @@ def test_every_file_drawn_and_names_whole(page):
     assert titles == ["polar plot", "cartesian plot (theta_V)", "theta_H plot (at theta_D)",
                       "theta_D plot (at theta_H)", "lit sphere", "3D lobe (drag to turn)",
                       "albedo (against theta_L)",
-                      "image slice (theta_H across, theta_D down, at phi_D)"]
+                      "image slice (theta_H across, theta_D down, at phi_D)",
+                      "lit object (image-based light, BRDF Explorer's samples)"]
 
 
 def test_albedo_view_agrees_with_brdfx_check(page):

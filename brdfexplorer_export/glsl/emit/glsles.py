@@ -25,7 +25,18 @@ that GLSL 4.10 does not, and how the printer provides it:
 - uninitialised variables are zero, as in the evaluator (GLSL leaves them undefined);
 - every loop counts its iterations in one counter per invocation (brdfx_steps): past
   loop_cap all loops break, so an endless loop cannot hang the GPU; the view reports
-  `looped(es)` as the evaluator reports its loop cap.
+  `looped(es)` as the evaluator reports its loop cap;
+- where GLSL leaves a result undefined, what the GPU computes is its own: the first
+  operand of each such operation (pow, log, log2, sqrt, inversesqrt, asin, acos,
+  atan(y, x), normalize; the divisor of `/`, the left operand of `%`) passes through a
+  brdfx_c_* function that returns it unchanged after it records, in brdfx_site, the
+  first site whose operands leave GLSL's domain (x <= 0 for log, a zero divisor ...;
+  NaN operands do not count: NaN is a gap, not undefined). The operation itself is
+  printed as it was, so its value is the same (a compiler may treat a constant operand
+  specially, as the evaluator does pow(2.0, y): an operation whose checked operand is a
+  constant is not checked, nor one whose other operand would be printed twice and has
+  side effects). `es.sites[k - 1]` says where and what site k is, in the words of the
+  domain tracking of `check --portability` (glsl/track.py).
 Precision: highp float and int, the float32 of BRDF Explorer's GPU shaders.
 """
 from __future__ import annotations
@@ -43,10 +54,11 @@ from ...errors import BrdfxError
 from ..compile import LOOP_CAP
 from ..errors import GLSLError
 from ..types import Type
-from .base import P_ASSIGN, P_POSTFIX, P_SEQ, EmitError, Printer, fresh_run, indent
+from .base import P_ASSIGN, P_POSTFIX, P_SEQ, PREC, EmitError, Printer, fresh_run, indent
 
 HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
 STEPS = "brdfx_steps"
+SITE = "brdfx_site"       # the first undefined site of this invocation, 0 for none
 INIT = "brdfx_init"
 _POLYFILLED = ("fma", "frexp", "ldexp")
 
@@ -58,6 +70,7 @@ class Emitted:
     entry: str                        # printed name of vec3 BRDF(vec3 x5)
     uniforms: dict = field(default_factory=dict)   # parameter name -> printed name
     loop_cap: int = LOOP_CAP
+    sites: list = field(default_factory=list)      # site k: sites[k - 1] = (line, col, what)
 
     def looped(self) -> str:
         """A GLSL bool expression: true when a loop was cut at loop_cap."""
@@ -100,6 +113,45 @@ def float_literal(value: float) -> str:
 SPLIT = 100       # ANGLE refuses expression trees deeper than 256 (see GlslesPrinter)
 
 
+# A checked operation: what is undefined (in track.DOMAINS' words) and when, on the
+# scalar operands {a} (the one checked and returned) and {b} (the other, if any).
+CHECKED = {
+    "pow": ("pow of a negative number, or of 0 to a power <= 0",
+            "{a} < 0.0 || ({a} == 0.0 && {b} <= 0.0)"),
+    "log": ("log of a number <= 0", "{a} <= 0.0"),
+    "log2": ("log2 of a number <= 0", "{a} <= 0.0"),
+    "sqrt": ("sqrt of a negative number", "{a} < 0.0"),
+    "inversesqrt": ("inversesqrt of a number <= 0", "{a} <= 0.0"),
+    "asin": ("asin outside [-1, 1]", "abs({a}) > 1.0"),
+    "acos": ("acos outside [-1, 1]", "abs({a}) > 1.0"),
+    "atan": ("atan(y, x) with y = x = 0", "{a} == 0.0 && {b} == 0.0"),
+    "normalize": ("normalize of a zero vector", None),
+    "div": ("division by zero", "{a} == 0.0"),
+    "idiv": ("int division by zero", "{a} == 0"),
+    "mod": ("int % by zero or of a negative operand", "{b} == 0 || {a} < 0 || {b} < 0"),
+}
+
+
+def _check_function(name: str, types: tuple) -> str:
+    """GLSL of brdfx_c_<name>(operands..., int site) (overloaded by operand types): its
+    first operand, unchanged, after it records site where the operands leave the
+    domain (componentwise for vectors)."""
+    ts = [type_name(t) for t in types]
+    params = ", ".join(f"{t} {v}" for t, v in zip(ts, "xy")) + ", int s"
+    head = f"{ts[0]} brdfx_c_{name}({params}) {{\n"
+    tail = "    return x;\n}\n"
+    if name == "normalize":
+        zero = "x == 0.0" if not types[0].shape else f"all(equal(x, {ts[0]}(0.0)))"
+        return head + f"    if ({zero}) brdfx_undefined(s);\n" + tail
+    n = max(t.shape[0] if t.shape else 1 for t in types)
+    at = (lambda v, t: f"{v}[i]" if t.shape else v)      # noqa: E731
+    cond = CHECKED[name][1].format(a=at("x", types[0]),
+                                   b=at("y", types[-1]) if len(types) > 1 else "")
+    if n == 1:
+        return head + f"    if ({cond}) brdfx_undefined(s);\n" + tail
+    return head + f"    for (int i = 0; i < {n}; i++) if ({cond}) brdfx_undefined(s);\n" + tail
+
+
 def _children(n):
     for f in n.fields:
         v = getattr(n, f, None)
@@ -127,6 +179,8 @@ class GlslesPrinter(Printer):
         self._no_hoist = False                    # a for loop's header: no room
         self._depth: dict = {}
         self._ntemps = 0
+        self.checked: set = set()     # (name, operand types) of the brdfx_c_* used
+        self.sites: list = []         # site k: sites[k - 1] = (pos, what)
         super().__init__(items, program)
 
     # ------------------------------------------------------------ ANGLE's depth
@@ -245,7 +299,38 @@ class GlslesPrinter(Printer):
     def swizzle(self, e, write):
         return f"{self.expr(e.base, P_POSTFIX - 0.1)}.{e.name}"
 
+    def _check(self, name, pos, operands, texts) -> str:
+        """brdfx_c_<name>(texts, site): the first operand's text, checked at site."""
+        self.checked.add((name, tuple(a.type for a in operands)))
+        self.sites.append((pos, CHECKED[name][0]))
+        return f"brdfx_c_{name}({', '.join(texts)}, {len(self.sites)})"
+
+    def _twice(self, e) -> bool:
+        """May e be printed twice (evaluated twice, to the same value)?"""
+        return e.const or self._pure(e)
+
+    def x_Binary(self, e):
+        lt, rt = e.left.type, e.right.type
+        if e.op not in ("/", "%") or lt is None or rt is None or len(lt.shape) > 1 \
+                or len(rt.shape) > 1 or e.right.const or (e.op == "%" and e.left.const):
+            return super().x_Binary(e)
+        p = PREC[e.op]
+        if e.op == "/":
+            name = "div" if rt.base == "float" else "idiv"
+            left = self.expr(e.left, p - 0.1)
+            right = self._check(name, e.pos, (e.right,), [self.expr(e.right, P_ASSIGN)])
+            return f"{left} / {right}", p
+        if not self._twice(e.right):
+            return super().x_Binary(e)
+        right = self.expr(e.right, P_ASSIGN)
+        inner = self._check("mod", e.pos, (e.left, e.right), [self.expr(e.left, P_ASSIGN), right])
+        return f"{inner} % {self.expr(e.right, p)}", p
+
     def builtin_call(self, e, args):
+        if e.name in CHECKED and len(args) == (2 if e.name in ("pow", "atan") else 1) \
+                and not e.args[0].const and (len(args) == 1 or self._twice(e.args[1])):
+            first = self._check(e.name, e.pos, e.args, args)
+            return f"{e.name}({', '.join([first] + args[1:])})"
         if e.name in _POLYFILLED:
             self.polyfills.add((e.name, e.target.params[0]))
             self.polyfills.add((e.name, Type("float")))   # vector forms call it
@@ -277,11 +362,16 @@ class GlslesPrinter(Printer):
                 body.append(self.function(item))
             elif isinstance(item, ast.Decl):
                 body += [self.global_decl(d.sym, d.init) for d in item.declarators]
-        init = f"void {INIT}() {{\n    {STEPS} = 0;\n{''.join(self.deferred)}}}\n"
-        source = "\n".join([f"int {STEPS} = 0;"] + self.polyfill_lines()) + "\n" \
+        init = (f"void {INIT}() {{\n    {STEPS} = 0;\n    {SITE} = 0;\n"
+                f"{''.join(self.deferred)}}}\n")
+        checks = [f"int {SITE} = 0;",
+                  f"void brdfx_undefined(int s) {{ if ({SITE} == 0) {SITE} = s; }}"]
+        checks += [_check_function(name, types).rstrip("\n")
+                   for name, types in sorted(self.checked, key=str)]
+        source = "\n".join([f"int {STEPS} = 0;"] + self.polyfill_lines() + checks) + "\n" \
             + "".join(body) + init
         return Emitted("".join(decls), source, self.function_name("BRDF"), uniforms,
-                       self.loop_cap)
+                       self.loop_cap, list(self.sites))
 
     def polyfill_lines(self) -> list[str]:
         out = []
@@ -342,6 +432,7 @@ def emit(brdf, loop_cap: int = LOOP_CAP) -> Emitted:
     """GLSL ES 3.00 of a loaded program.BRDF (parsed and resolved)."""
     try:
         _, es = fresh_run(lambda: GlslesPrinter(brdf.ast, brdf.program, loop_cap), "run")
+        es.sites = [(*brdf.locate(pos), what) for pos, what in es.sites]
         return es
     except GLSLError as exc:
         raise exc.located(brdf.path) from None

@@ -47,7 +47,8 @@ def fragment_shader(es: glsles.Emitted) -> str:
     """The complete WebGL2 fragment shader of one file: its printed code + view.frag."""
     main = (_asset("view.frag").replace("BRDFX_INIT", glsles.INIT)
             .replace("BRDFX_SCENE_GLSL", scene_glsl())
-            .replace("BRDFX_ENTRY", es.entry).replace("BRDFX_LOOPED", es.looped()))
+            .replace("BRDFX_FLAGS", f"({es.looped()} ? 1.0 : 0.0) + 2.0 * float({glsles.SITE})")
+            .replace("BRDFX_ENTRY", es.entry))
     return glsles.HEADER + es.uniform_block + es.source + main
 
 
@@ -91,7 +92,9 @@ def _translated(path: str) -> dict:
                        "uniform": es.uniforms[p.name]})
     shader = fragment_shader(es)
     return {"params": params, "comments": list(brdf.file.comments), "shader": shader,
-            "loopCap": es.loop_cap}
+            "loopCap": es.loop_cap,
+            "sites": [{"line": line, "column": col, "what": what}
+                      for line, col, what in es.sites]}
 
 
 def teapot_data() -> dict:

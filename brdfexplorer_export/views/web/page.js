@@ -210,9 +210,15 @@
     return out;
   }
 
+  // a = 1 where a loop was cut, + 2 x the first undefined site (glsles.py: brdfx_site)
   function looped(out) {
-    for (let k = 3; k < out.length; k += 4) if (out[k] !== 0) return true;
+    for (let k = 3; k < out.length; k += 4) if (out[k] % 2 === 1) return true;
     return false;
+  }
+  function sitesOf(out, n) {          // each sample's undefined site, 0 where defined
+    const s = new Int32Array(n);
+    for (let k = 0; k < n; k++) s[k] = Math.floor(out[4 * k + 3] / 2);
+    return s;
   }
 
   // ---------------------------------------------------------------- the views
@@ -242,7 +248,7 @@
       b.push(bk);
       xy.push([bk * Math.cos(a), bk * Math.sin(a)]);
     }
-    f.polar = { rgb, b, xy, looped: looped(out) };
+    f.polar = { rgb, b, xy, looped: looped(out), site: sitesOf(out, n) };
   }
 
   // BRDF Explorer's theta_H / theta_D plots (geometry.half_difference_directions):
@@ -278,7 +284,7 @@
         rgb.push([v[0], v[1], v[2]]);
         b.push(plotted(f, v[0], v[1], v[2], Lz[k]));
       }
-      out[which] = { rgb, b, looped: looped(res.subarray(0, 4 * n)) };
+      out[which] = { rgb, b, looped: looped(res.subarray(0, 4 * n)), site: sitesOf(res, n) };
     }
     f.half = out;
   }
@@ -302,7 +308,8 @@
       }
     }
     const res = run(f, S, 2 * S, { brdfx_mode: ["i", 2], brdfx_rows: ["i", S] }, dirs);
-    f.slice = { rgb: res.slice(0, 4 * S * S), Lz, looped: looped(res.subarray(0, 4 * S * S)) };
+    f.slice = { rgb: res.slice(0, 4 * S * S), Lz, looped: looped(res.subarray(0, 4 * S * S)),
+      site: sitesOf(res, S * S) };
   }
   function drawSlice(canvas, f) {
     const S = GEO.slice, ctx = canvas.getContext("2d"), img = ctx.createImageData(S, S);
@@ -319,6 +326,7 @@
         img.data[o + 3] = 255;
       }
     }
+    markPixels(img.data, f.slice.site, p => (S - 1 - Math.floor(p / S)) * S + p % S);
     canvas.width = S; canvas.height = S;
     ctx.putImageData(img, 0, 0);
   }
@@ -347,6 +355,7 @@
     }
     ctx.putImageData(img, 0, 0);
     f.sphereLooped = looped(out);
+    f.sphereSite = sitesOf(out, SIZE * SIZE);
     if (DUMP) {
       const rgb = new Uint8Array(SIZE * SIZE * 3);
       for (let k = 0; k < SIZE * SIZE; k++) {
@@ -359,6 +368,8 @@
       f.dom.root.setAttribute("data-sphere", btoa(s));
       f.dom.root.setAttribute("data-sphere-size", String(SIZE));
     }
+    markPixels(img.data, f.sphereSite, p => (SIZE - 1 - Math.floor(p / SIZE)) * SIZE + p % SIZE);
+    ctx.putImageData(img, 0, 0);
   }
 
   function computeLobe(f) {
@@ -377,7 +388,7 @@
       const b = plotted(f, out[4 * k], out[4 * k + 1], out[4 * k + 2], Math.fround(L[2]));
       return [v[0] * b, v[1] * b, v[2] * b];
     });
-    f.lobe = { pts, nt, np, L, looped: looped(out) };
+    f.lobe = { pts, nt, np, L, looped: looped(out), site: sitesOf(out, nt * np) };
   }
 
   // Directional albedo rho(L) = integral of BRDF * cos theta_V over V, at theta_L =
@@ -394,7 +405,7 @@
     return [x, cross(z, x), z];
   }
   function computeAlbedo(f) {
-    const { na, nb } = ALBEDO, m = GEO.masks[f.channel], rho = [];
+    const { na, nb } = ALBEDO, m = GEO.masks[f.channel], rho = [], site = [];
     const dirs = new Float32Array(na * nb * 4), cosv = new Float64Array(na * nb),
       w = new Float64Array(na * nb);
     let cut = false;
@@ -412,6 +423,7 @@
       }
       const out = run(f, nb, na, { brdfx_mode: ["i", 0], brdfx_L: ["v", L] }, dirs);
       cut = cut || looped(out);
+      site.push(sitesOf(out, na * nb).find(x => x > 0) || 0);
       let sum = 0;
       for (let k = 0; k < na * nb; k++) {
         if (cosv[k] <= 0) continue;
@@ -420,7 +432,7 @@
       }
       rho.push(sum);
     }
-    f.albedo = { rho, looped: cut };
+    f.albedo = { rho, looped: cut, site };
   }
 
   function drawAlbedo(canvas, f) {
@@ -454,6 +466,76 @@
   // ---------------------------------------------------------------- drawing (2D)
   function finite(p) { return isFinite(p[0]) && isFinite(p[1]); }
 
+  // Undefined samples: a band behind a plot's curve, magenta pixels in an image
+  const UNDEFINED_FILL = "rgba(235, 120, 0, 0.28)", UNDEFINED_RGB = [255, 0, 255];
+  function band(ctx, site, x, top, bottom) {
+    if (!site) return;
+    ctx.fillStyle = UNDEFINED_FILL;
+    for (let k = 0; k < site.length; k++) {
+      if (!site[k]) continue;
+      let j = k;
+      while (j + 1 < site.length && site[j + 1]) j++;
+      const a = x(k - 0.5), b = x(j + 0.5);
+      ctx.fillRect(Math.min(a, b), top, Math.abs(b - a), bottom - top);
+      k = j;
+    }
+  }
+  function markPixels(data, site, index) {   // index(p): the site of image pixel p
+    for (let p = 0; p < data.length / 4; p++) {
+      if (site[index(p)]) data.set(UNDEFINED_RGB, 4 * p);
+    }
+  }
+  // Where each view met an undefined operation, and which: for the status line and
+  // data-undefined ("undefined at theta_V = 41 .. 90 deg: log of a number <= 0 (line 9)")
+  function runsText(site, at) {
+    const runs = [];
+    for (let k = 0; k < site.length; k++) {
+      if (!site[k]) continue;
+      const v = at(k), last = runs[runs.length - 1];
+      if (last && last[2] === k - 1) { last[1] = v; last[2] = k; } else runs.push([v, v, k]);
+    }
+    return runs.slice(0, 3).map(r => r[0] === r[1] ? num(r[0]) : num(Math.min(r[0], r[1])) +
+      " .. " + num(Math.max(r[0], r[1]))).join(", ") + (runs.length > 3 ? ", ..." : "");
+  }
+  function undefinedReport(f) {
+    const views = [];
+    const add = (view, site, where) => {
+      const ks = [...new Set(Array.from(site).filter(x => x > 0))];
+      if (ks.length) views.push({ view, where: where(), sites: ks.map(k => f.d.sites[k - 1]) });
+    };
+    const pixels = (site, what) => () => {
+      let c = 0;
+      for (const x of site) if (x) c++;
+      return c + " of " + site.length + " " + what;
+    };
+    add("polar", f.polar.site, () => "theta_V = " + runsText(f.polar.site, k => 90 - k / 2) + " deg");
+    for (const which of ["theta_h", "theta_d"]) {
+      if (f.half) add(which, f.half[which].site, () => (which === "theta_h" ? "theta_H" :
+        "theta_D") + " = " + runsText(f.half[which].site, k => k / 2) + " deg");
+    }
+    if (f.slice) add("slice", f.slice.site, pixels(f.slice.site, "slice texels"));
+    if (f.sphereSite) add("sphere", f.sphereSite, pixels(f.sphereSite, "sphere pixels"));
+    if (f.lobe) add("lobe", f.lobe.site, pixels(f.lobe.site, "3D lobe directions"));
+    if (f.albedo) add("albedo", f.albedo.site, () => "theta_L = " +
+      runsText(f.albedo.site, k => ALBEDO.thetas[k]) + " deg");
+    if (f.obj) add("object", f.obj.site, pixels(f.obj.site, "lit object pixels"));
+    return views;
+  }
+  function siteText(s) {
+    return s.what + " (line " + s.line + (s.column ? ", column " + s.column : "") + ")";
+  }
+  function showStatus(f) {
+    const nan = nonfiniteWords(f), undef = undefinedReport(f);
+    const words = undef.length ? "undefined at " + undef[0].where + " (" + undef[0].view + ")" +
+      ": " + [...new Set(undef.flatMap(u => u.sites).map(siteText))].slice(0, 3).join("; ") +
+      (undef.length > 1 ? "; also in " + undef.slice(1).map(u => u.view).join(", ") : "") : "";
+    const text = ["ok"].concat(nan ? [nan] : [], words ? [words] : []).join("; ");
+    f.dom.status.textContent = text;
+    f.dom.status.classList.toggle("nonfinite", !!nan || !!words);
+    f.dom.root.setAttribute("data-nonfinite", nan);
+    f.dom.root.setAttribute("data-undefined", JSON.stringify(undef));
+  }
+
   // BRDF Explorer's guide colours (plots.BX_*)
   const GUIDE = { N: "rgb(173,255,173)", L: "rgb(173,255,255)", R: "rgb(255,173,255)",
     hemi: "rgb(226,226,173)", surface: "rgb(99,99,99)" };
@@ -480,11 +562,13 @@
     // a data sample beyond the frame ends the line there (framing.clip_polyline):
     // no segment runs towards a far, often singular, grazing value
     const inFrame = p => Math.abs(p[0]) <= R && p[1] <= R && p[1] >= y0;
-    const line = (pts, color, width, clip) => {
+    // an undefined sample (site) is no part of the curve: a gap over its wedge
+    const line = (pts, color, width, clip, site) => {
       ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
       let pen = false;
-      for (const p of pts) {
-        if (!finite(p) || (clip && !inFrame(p))) { pen = false; continue; }
+      for (let k = 0; k < pts.length; k++) {
+        const p = pts[k];
+        if (!finite(p) || (clip && !inFrame(p)) || (site && site[k])) { pen = false; continue; }
         const x = X(Math.max(-1e4 * R, Math.min(1e4 * R, p[0])));
         const y = Y(Math.max(-1e4 * R, Math.min(1e4 * R, p[1])));
         if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
@@ -506,8 +590,21 @@
     line(arc, GUIDE.hemi, 2);
     ctx.save();
     ctx.beginPath(); ctx.rect(0, 0, W, H); ctx.clip();
+    // where a sample is undefined (GLSL leaves its value to the GPU): a shaded wedge
+    ctx.fillStyle = UNDEFINED_FILL;
+    for (const c of curves) {
+      if (!c.site) continue;
+      c.site.forEach((v, k) => {
+        if (!v) return;
+        const a0 = (k - 0.5) * Math.PI / 360, a1 = (k + 0.5) * Math.PI / 360;
+        ctx.beginPath(); ctx.moveTo(X(0), Y(0));
+        ctx.lineTo(X(R * Math.cos(a0)), Y(R * Math.sin(a0)));
+        ctx.lineTo(X(R * Math.cos(a1)), Y(R * Math.sin(a1))); ctx.fill();
+      });
+    }
     // earlier curves wider underneath, so that identical curves stay visible
-    curves.forEach((c, k) => line(c.xy, c.color, 2 + 1.4 * (curves.length - 1 - k), true));
+    curves.forEach((c, k) => line(c.xy, c.color, 2 + 1.4 * (curves.length - 1 - k), true,
+      c.site));
     // a non-finite sample is a gap, marked by a cross on the unit circle
     ctx.strokeStyle = "#c00"; ctx.lineWidth = 1.5;
     for (const c of curves) {
@@ -548,10 +645,11 @@
     ctx.beginPath(); ctx.moveTo(X(f.theta), Y(low)); ctx.lineTo(X(f.theta), Y(top)); ctx.stroke();
     ctx.strokeStyle = GUIDE.L;
     ctx.beginPath(); ctx.moveTo(X(-f.theta), Y(low)); ctx.lineTo(X(-f.theta), Y(top)); ctx.stroke();
+    band(ctx, f.polar.site, k => X(90 - k / 2), Y(top), Y(low));
     ctx.strokeStyle = f.color; ctx.lineWidth = 2; ctx.beginPath();
     let pen = false;
     for (let k = 0; k < n; k++) {     // sample k: y = k/2 - 90 deg, theta_V = -y
-      if (!isFinite(b[k])) { pen = false; continue; }
+      if (!isFinite(b[k]) || f.polar.site[k]) { pen = false; continue; }
       const x = X(90 - k / 2), y = Y(Math.max(low, Math.min(top, b[k])));
       if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
       pen = true;
@@ -578,10 +676,11 @@
     ctx.clearRect(0, 0, W, H);
     ctx.strokeStyle = "#999"; ctx.lineWidth = 1;
     ctx.beginPath(); ctx.moveTo(X(0), Y(0)); ctx.lineTo(X(90), Y(0)); ctx.stroke();
+    band(ctx, f.half[which].site, k => X(k / 2), Y(top), Y(low));
     ctx.strokeStyle = f.color; ctx.lineWidth = 2; ctx.beginPath();
     let pen = false;
     for (let k = 0; k < n; k++) {
-      if (!isFinite(b[k])) { pen = false; continue; }
+      if (!isFinite(b[k]) || f.half[which].site[k]) { pen = false; continue; }
       const x = X(k / 2), y = Y(Math.max(low, Math.min(top, b[k])));
       if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
       pen = true;
@@ -668,7 +767,8 @@
     const base = focus.polar && focus.status === "ok" ? focus : shown[0];
     const e = base ? polarExtent(base.polar.xy) : 0;
     const R = Math.max(1, e) * 1.08;
-    drawPolar(canvas, shown.map(f => ({ xy: f.polar.xy, color: f.color, theta: f.theta })), R);
+    drawPolar(canvas, shown.map(f => ({ xy: f.polar.xy, color: f.color, theta: f.theta,
+      site: f.polar.site })), R);
     const words = overlayPanel.querySelector(".scale");
     words.textContent = base ? "scale: the frame's radius is " + num(+R.toPrecision(4)) +
       " = 1.08 \u00D7 " + (e > 1 ? "the largest value of " + base.d.name +
@@ -898,6 +998,8 @@
     main.appendChild(root);
   }
 
+  function needs(view) { return VIEW === "all" || VIEW === view; }
+
   // ---------------------------------------------------------------- scheduling
   const pending = [];
   let timer = null;
@@ -924,26 +1026,46 @@
         "(GLSL loops must end); the printed loops stop there");
       return;
     }
-    computeHalf(f);
-    computeSlice(f);
+    // only the views shown are computed (all of them in "all"): a slider moves at the
+    // speed of the view in front; a switch of view draws what it shows (layout)
+    f.half = f.slice = f.lobe = f.albedo = f.sphereSite = null;
+    f.sphereLooped = false;
+    f.computedFor = VIEW;
+    if (needs("theta_h") || needs("theta_d")) computeHalf(f);
+    if (needs("slice")) computeSlice(f);
     drawOwn(f);
-    computeSphere(f);
-    computeLobe(f);
-    drawLobe(f);
-    computeAlbedo(f);
-    drawAlbedoOf(f);
-    if (f.sphereLooped || f.lobe.looped || f.albedo.looped || f.half.theta_h.looped ||
-        f.half.theta_d.looped || f.slice.looped) {
+    if (!f.dom.root.hasAttribute("data-first-ms")) {   // when its first panel showed
+      f.dom.root.setAttribute("data-first-ms", performance.now().toFixed(1));
+    }
+    if (needs("sphere")) computeSphere(f);
+    if (needs("lobe")) { computeLobe(f); drawLobe(f); }
+    if (needs("albedo")) { computeAlbedo(f); drawAlbedoOf(f); }
+    const parts = [f.lobe, f.albedo, f.slice].concat(f.half ? [f.half.theta_h, f.half.theta_d] : []);
+    if (f.sphereLooped || parts.some(x => x && x.looped)) {
       fail(f, "a loop did not finish within " + f.d.loopCap + " iterations on the " +
         "sphere, the 3D lobe, the theta_H/theta_D plots or the slice (GLSL loops must " +
       "end)");
       return;
     }
-    if (DUMP) {
-      f.dom.root.setAttribute("data-albedo", JSON.stringify(
-        f.albedo.rho.map(x => isFinite(x) ? x : String(x))));
-      f.dom.root.setAttribute("data-polar", JSON.stringify(
-        f.polar.rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
+    if (DUMP) dump(f);
+    f.status = "ok";
+    f.obj = null;
+    showStatus(f);
+    f.dom.root.setAttribute("data-status", "ok");
+    f.draws = (f.draws || 0) + 1;
+    f.dom.root.setAttribute("data-draws", String(f.draws));
+    resetObject(f);
+    if (objectWanted(f)) refineObject(f);      // its first picture now, the rest later
+  }
+
+  // what the tests read (#dump=1): the values of every view computed
+  function dump(f) {
+    const root = f.dom.root, nums = v => v.map(x => isFinite(x) ? x : String(x));
+    const at = site => Array.from(site).flatMap((v, k) => v ? [k] : []);
+    const where = { polar: at(f.polar.site) };
+    root.setAttribute("data-polar", JSON.stringify(f.polar.rgb.map(nums)));
+    if (f.albedo) root.setAttribute("data-albedo", JSON.stringify(nums(f.albedo.rho)));
+    if (f.slice) {
       const rgb = new Float32Array(3 * GEO.slice * GEO.slice);
       for (let i = 0; i < GEO.slice * GEO.slice; i++) {
         rgb.set(f.slice.rgb.subarray(4 * i, 4 * i + 3), 3 * i);
@@ -951,22 +1073,19 @@
       let bin = "";
       const bytes = new Uint8Array(rgb.buffer);
       for (let i = 0; i < bytes.length; i++) bin += String.fromCharCode(bytes[i]);
-      f.dom.root.setAttribute("data-slice", btoa(bin));
+      root.setAttribute("data-slice", btoa(bin));
+      where.slice = at(f.slice.site);
+    }
+    if (f.half) {
       for (const which of ["theta_h", "theta_d"]) {
-        f.dom.root.setAttribute("data-" + which.replace("_", "-"), JSON.stringify(
-          f.half[which].rgb.map(v => v.map(x => isFinite(x) ? x : String(x)))));
+        root.setAttribute("data-" + which.replace("_", "-"),
+          JSON.stringify(f.half[which].rgb.map(nums)));
+        where[which] = at(f.half[which].site);
       }
     }
-    f.status = "ok";
-    const nan = nonfiniteWords(f);
-    f.dom.status.textContent = nan ? "ok; " + nan : "ok";
-    f.dom.status.classList.toggle("nonfinite", !!nan);
-    f.dom.root.setAttribute("data-status", "ok");
-    f.dom.root.setAttribute("data-nonfinite", nan);
-    f.draws = (f.draws || 0) + 1;
-    f.dom.root.setAttribute("data-draws", String(f.draws));
-    resetObject(f);
-    if (objectWanted(f)) refineObject(f);      // its first picture now, the rest later
+    if (f.sphereSite) where.sphere = at(f.sphereSite);
+    // the samples where GLSL leaves the value undefined, per view
+    root.setAttribute("data-undefined-at", JSON.stringify(where));
   }
 
   function step() {
@@ -1213,7 +1332,10 @@
   // One more draw of f's lit object; true when it has all its samples.
   function refineObject(f) {
     const n = SIZE, ibl = SCENE.light === "ibl";
-    if (!f.obj) f.obj = { sum: new Float64Array(n * n * 3), passes: 0, chunk: 1, n, done: false };
+    if (!f.obj) {
+      f.obj = { sum: new Float64Array(n * n * 3), site: new Int32Array(n * n), passes: 0,
+        chunk: 1, n, done: false };
+    }
     const o = f.obj, todo = ibl ? Math.min(o.chunk, PASSES - o.passes) : 1;
     if (SCENE.env === "file" && shared.strip) {
       gl.activeTexture(gl.TEXTURE1);
@@ -1229,8 +1351,10 @@
         "object (GLSL loops must end)");
       return true;
     }
+    const site = sitesOf(out, n * n);
     for (let k = 0; k < n * n; k++) {
       for (let c = 0; c < 3; c++) o.sum[3 * k + c] += out[4 * k + c];
+      if (!o.site[k]) o.site[k] = site[k];
     }
     o.passes += todo;
     o.chunk = Math.min(2 * o.chunk, 32);
@@ -1261,6 +1385,7 @@
       }
       img.data[4 * p + 3] = 255;
     }
+    markPixels(img.data, o.site, p => (n - 1 - Math.floor(p / n)) * n + p % n);
     ctx.putImageData(img, 0, 0);
     const what = SCENE.light === "ibl" ? (SCENE.env === "file" ? SCENE.stripName : SCENE.env) +
       " environment, " + o.samples + " of " + PASSES * PER_PASS + " samples" :
@@ -1268,6 +1393,9 @@
     f.dom.figs.object.querySelector(".words").textContent = SCENE.object + ", " + what +
       ", " + n + " \u00D7 " + n + "; exposure and gamma as the sphere's";
     f.dom.root.setAttribute("data-object-samples", String(o.samples));
+    if (!f.dom.root.hasAttribute("data-object-first-ms")) {
+      f.dom.root.setAttribute("data-object-first-ms", performance.now().toFixed(1));
+    }
     if (o.done) {
       if (DUMP) {
         let bin = "";
@@ -1279,6 +1407,10 @@
         f.dom.root.setAttribute("data-object-size", String(n));
       }
       f.dom.root.setAttribute("data-object-done", "1");
+      if (!f.dom.root.hasAttribute("data-object-done-ms")) {
+        f.dom.root.setAttribute("data-object-done-ms", performance.now().toFixed(1));
+      }
+      showStatus(f);
     }
   }
   let refineTimer = null;
@@ -1353,7 +1485,8 @@
   // a file's own views, each at its own scale
   function drawOwn(f) {
     const e = polarExtent(f.polar.xy), R = Math.max(1, e) * 1.08;
-    drawPolar(f.dom.polar, [{ xy: f.polar.xy, color: f.color, theta: f.theta }], R);
+    drawPolar(f.dom.polar, [{ xy: f.polar.xy, color: f.color, theta: f.theta,
+      site: f.polar.site }], R);
     f.dom.figs.polar.querySelector(".words").textContent = "scale " +
       num(+R.toPrecision(4)) + " = 1.08 \u00D7 " + (e > 1 ? "its largest value with " +
       "theta_V \u2264 85\u00B0" : "the unit hemisphere");
@@ -1401,7 +1534,14 @@
       f.dom_grid2.classList.toggle("hidden", VIEW !== "all" && VIEW !== "sphere" &&
         VIEW !== "slice" && VIEW !== "object");
       f.dom.root.classList.toggle("hidden", !f.shown || VIEW === "overlay");
-      if (f.polar && f.status === "ok") { drawOwn(f); drawLobe(f); drawAlbedoOf(f); }
+      if (f.polar && f.status === "ok") {
+        drawOwn(f);
+        if (f.lobe) drawLobe(f);
+        if (f.albedo) drawAlbedoOf(f);
+        // a view this file's last draw did not compute: drawn now
+        if (f.computedFor !== "all" && f.computedFor !== VIEW && VIEW !== "overlay" &&
+            VIEW !== "object" && VIEW !== "polar" && VIEW !== "cartesian") queue(f);
+      }
     }
     overlayPanel.classList.toggle("hidden", !(VIEW === "all" || VIEW === "overlay"));
     const oc = overlayPanel.querySelector("canvas");
@@ -1417,6 +1557,9 @@
     pageStatus.textContent = ok + " of " + shown.length + " files drawn" +
       (ok < shown.length ? "; " + (shown.length - ok) + " failed (see their panels)" : "");
     pageStatus.setAttribute("data-done", "1");
+    if (!pageStatus.hasAttribute("data-done-ms")) {
+      pageStatus.setAttribute("data-done-ms", performance.now().toFixed(1));
+    }
   }
 
   // ---------------------------------------------------------------- start

@@ -17,7 +17,8 @@ uniform int brdfx_env;             // the lit object's: 0 furnace, 1 spot, 2 sky
 uniform highp sampler2D brdfx_strip; // 3: a loaded environment's cube strip (6F x F)
 uniform int brdfx_first;           // the lit object's passes first .. first + passes - 1
 uniform int brdfx_passes;          // (BRDF Explorer's pass p: samples p + 271 j, j < 15)
-out vec4 brdfx_color;              // rgb, and a = 1 where a loop was cut
+out vec4 brdfx_color;              // rgb; a = 1 where a loop was cut, + 2 x the first
+                                   // undefined site (glsles: brdfx_site)
 
 BRDFX_SCENE_GLSL
 vec3 brdfx_environment(vec3 d, float u, float v) {
@@ -79,7 +80,7 @@ void main() {
     BRDFX_INIT();
     if (brdfx_mode >= 3) {
         vec4 c = brdfx_object();
-        brdfx_color = vec4(c.rgb, BRDFX_LOOPED ? 1.0 : 0.0);
+        brdfx_color = vec4(c.rgb, BRDFX_FLAGS);
         return;
     }
     if (brdfx_mode == 0 || brdfx_mode == 2) {
@@ -89,7 +90,7 @@ void main() {
                                  : brdfx_L;
         vec3 c = BRDFX_ENTRY(L, V, vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0),
                              vec3(0.0, 1.0, 0.0));
-        brdfx_color = vec4(c, BRDFX_LOOPED ? 1.0 : 0.0);
+        brdfx_color = vec4(c, BRDFX_FLAGS);
         return;
     }
     // row 0 of the image is the top (world y = +margin), as geometry.sphere_geometry
@@ -111,5 +112,5 @@ void main() {
     vec3 s = c * exp2(brdfx_exposure);
     vec3 shown = pow(max(s, vec3(1e-30)), vec3(1.0 / brdfx_gamma));
     shown = mix(vec3(0.0), shown, greaterThan(s, vec3(0.0)));
-    brdfx_color = vec4(clamp(shown, 0.0, 1.0), BRDFX_LOOPED ? 1.0 : 0.0);
+    brdfx_color = vec4(clamp(shown, 0.0, 1.0), BRDFX_FLAGS);
 }
