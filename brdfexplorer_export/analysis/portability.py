@@ -11,7 +11,8 @@ every backend compared.
    the other operand order, ...); if the BRDF's value changes on some sample, the
    undefined value reaches the output, otherwise it is contained (masked by a later
    max(0, ...), a select, or a branch not taken).
-2. Backends: the evaluator in float32 and float64, Mesa (GL), the CUDA translation
+2. Backends: the evaluator in float32 and float64, Mesa (GL), Vulkan (the GLSL through
+   glslang and wgpu, backends/vulkan.py), the CUDA translation
    built as host C++ (backends/host.py), the GLSL ES translation in headless
    Chromium, on the same samples. Per backend: the largest difference from
    the float64 evaluator outside the undefined regions (the samples where a finding
@@ -151,7 +152,7 @@ def _runs(evaluate, plan):
             for _, s in plan.settings]
 
 
-OTHERS = ("gl", "cuda-host", "browser")   # the backends besides the evaluator
+OTHERS = ("gl", "vulkan", "cuda-host", "browser")   # the backends besides the evaluator
 
 
 class Failure(str):
@@ -167,6 +168,8 @@ def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
                                                  chunk=plan.lanes), plan), None)]
     if "gl" in others:
         rows.append(("Mesa GL", *_gl_runs(bf, plan)))
+    if "vulkan" in others:
+        rows.append(("Vulkan GLSL", *_gl_runs(bf, plan, "vulkan")))
     if "cuda-host" in others:
         rows.append(("CUDA as host C++", *_host_runs(brdf, plan)))
     if "browser" in others:
@@ -174,14 +177,15 @@ def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
     return rows
 
 
-def _gl_runs(bf, plan):
+def _gl_runs(bf, plan, backend="gl"):
+    """The file's own GLSL on Mesa GL, or on Vulkan (glslang's SPIR-V, wgpu)."""
     try:
-        gl = open_brdf(bf, "gl")
+        prog = open_brdf(bf, backend)
     except BackendUnavailable as exc:
         return None, str(exc)
-    except BrdfxError as exc:   # Mesa refuses the file: a result of its own
+    except BrdfxError as exc:   # the compiler refuses the file: a result of its own
         return None, Failure(f"does not compile: {exc}")
-    return _runs(lambda L, V, s: gl.evaluate(L, V, params=s), plan), None
+    return _runs(lambda L, V, s: prog.evaluate(L, V, params=s), plan), None
 
 
 def _host_runs(brdf, plan):

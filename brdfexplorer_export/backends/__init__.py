@@ -1,5 +1,6 @@
-"""Running a .brdf file: the NumPy GLSL evaluator or a real GLSL compiler (gl.py, the
-one GL door); isa/ counts GPU compilers' instructions.
+"""Running a .brdf file: the NumPy GLSL evaluator, a real GLSL compiler (gl.py, the
+one GL door) or Vulkan (vulkan.py: glslang's SPIR-V run by wgpu); isa/ counts GPU
+compilers' instructions.
 
 Both backends return an object with `.file` (the loaded brdf.file.BrdfFile: the file
 is read once and travels with its program), `.parameters` (its Parameter list, file
@@ -16,9 +17,10 @@ import os
 from ..brdf.file import BrdfFile, load_file
 from ..errors import BrdfxError
 
-BACKENDS = ("numpy", "gl")
-BACKEND_HELP = ("numpy (the NumPy GLSL evaluator, default) or gl (a real GLSL compiler: "
-                "Mesa llvmpipe or a GPU, float32 only)")
+BACKENDS = ("numpy", "gl", "vulkan")
+BACKEND_HELP = ("numpy (the NumPy GLSL evaluator, default), gl (a real GLSL compiler: "
+                "Mesa llvmpipe or a GPU, float32 only) or vulkan (the GLSL through glslang "
+                "to SPIR-V, run by wgpu: lavapipe or a GPU, float32 only)")
 
 
 class BackendUnavailable(BrdfxError):
@@ -33,8 +35,15 @@ def open_brdf(source, backend: str = "numpy"):
     if backend == "numpy":
         from ..glsl.program import from_file, load
         return from_file(source) if isinstance(source, BrdfFile) else load(os.fspath(source))
-    from .gl import GLProgram, GLUnavailable
     bf = source if isinstance(source, BrdfFile) else load_file(source)
+    if backend == "vulkan":
+        from .vulkan import VulkanProgram, VulkanUnavailable
+        try:
+            return VulkanProgram(bf)
+        except VulkanUnavailable as exc:
+            raise BackendUnavailable(f"the vulkan backend is not available: {exc.message}",
+                                     bf.path) from None
+    from .gl import GLProgram, GLUnavailable
     try:
         return GLProgram(bf)
     except GLUnavailable as exc:

@@ -199,7 +199,7 @@ def select_request(args, progress=None):
 
 def check_precision(args) -> None:
     """--precision float64 is the NumPy evaluator's analysis mode; GLSL is float32."""
-    if args.precision == "float64" and args.backend == "gl":
+    if args.precision == "float64" and args.backend != "numpy":
         raise BrdfxError("--precision float64 needs --backend numpy (GLSL computes in "
                          "float32)")
 

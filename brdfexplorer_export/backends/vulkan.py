@@ -1,0 +1,195 @@
+"""A .brdf file on Vulkan: its own GLSL, unchanged inside a compute wrapper, compiled by
+glslang to SPIR-V and run by wgpu (the `engines` extra) on the first Vulkan adapter,
+Mesa's lavapipe on a machine without a GPU.
+
+    prog = VulkanProgram(load_file("x.brdf"))
+    prog.evaluate(L, V, N, X, Y, params)      # (..., 3) float32, as GLProgram's
+    prog.device                               # "llvmpipe (LLVM 15.0.6, 256 bits)"
+
+The wrapper is the AMD compiler's (isa/amd.py: the parameters in a std140 uniform block
+at binding 0, a bool as a 32-bit uint; L, V, N, X, Y per lane in a storage buffer at
+binding 1, 15 floats; the colour out at binding 2; a snippet's own loose uniforms
+gathered by glslang -R into a block at binding 3, zero as BRDF Explorer leaves them),
+so what runs here is what RADV counts. wgpu reads SPIR-V through naga, which refuses
+some of it (a write-only buffer, some GLSL extended instructions): such a file is a
+BrdfxError naming naga's reason. A loop whose trip count is only known as it runs is
+run by the evaluator first, as on GL (a GPU cannot be stopped inside a dispatch).
+"""
+from __future__ import annotations
+
+import functools
+import importlib.util
+import os
+import re
+import struct
+import tempfile
+
+import numpy as np
+
+from ..brdf.file import BrdfFile
+from ..errors import BrdfxError
+from ..glsl import work
+from ..glsl.program import check_work
+
+LOCAL_SIZE = 64
+CHUNK = 1 << 20            # lanes per dispatch (a dispatch has at most 65535 groups)
+INSTALL = "pip install wgpu, or the extra .[engines]"
+
+
+class VulkanUnavailable(BrdfxError):
+    """No wgpu, glslang or Vulkan adapter here (the message says which)."""
+
+
+@functools.cache
+def missing() -> str | None:
+    """None when a file can run on Vulkan here, else why not."""
+    import shutil
+    if importlib.util.find_spec("wgpu") is None:
+        return f"wgpu is not installed ({INSTALL})"
+    if shutil.which("glslangValidator") is None:
+        return "glslangValidator not found (Debian: apt-get install glslang-tools)"
+    return None
+
+
+@functools.cache
+def device():
+    """(wgpu device, adapter description) of the first Vulkan adapter."""
+    why = missing()
+    if why:
+        raise VulkanUnavailable(why)
+    if not os.environ.get("XDG_RUNTIME_DIR"):   # Mesa's WSI complains on every call
+        os.environ["XDG_RUNTIME_DIR"] = tempfile.mkdtemp(prefix="brdfx-xdg-")
+    import logging
+    import wgpu
+    logging.getLogger("wgpu").setLevel(logging.ERROR)   # naga's notes on each module
+    try:
+        adapter = wgpu.gpu.request_adapter_sync(power_preference="high-performance")
+    except Exception as exc:              # wgpu raises its own kinds
+        raise VulkanUnavailable(f"no Vulkan adapter: {str(exc).splitlines()[0][:160]} "
+                                "(Debian: apt-get install mesa-vulkan-drivers)") from None
+    if adapter is None:
+        raise VulkanUnavailable("no Vulkan adapter (Debian: apt-get install "
+                                "mesa-vulkan-drivers)")
+    info = adapter.info
+    return adapter.request_device_sync(), f"{info['device']} ({info['backend_type']})"
+
+
+def _std140(parameters, values: dict) -> bytes:
+    """The parameter block as isa/amd._block declares it, in std140."""
+    out = bytearray()
+    for p in parameters:
+        v = values[p.name]
+        if p.kind == "color":
+            out += b"\0" * (-len(out) % 16) + struct.pack("<3f", *v)
+        elif p.kind == "bool":
+            out += b"\0" * (-len(out) % 4) + struct.pack("<I", 1 if v else 0)
+        else:
+            out += b"\0" * (-len(out) % 4) + struct.pack("<f", v)
+    return bytes(out) + b"\0" * (-len(out) % 16)
+
+
+def _readable(exc) -> str:
+    """wgpu's multi-line report as one line: naga's own reason, without its drawing."""
+    text = str(exc)
+    reasons = [ln.strip(" =") for ln in text.splitlines() if ln.strip().startswith("=")]
+    text = reasons[-1] if reasons else " ".join(re.sub("[\u2500-\u257f]", " ", text).split())
+    return text[:200]
+
+
+_GLSLANG = re.compile(r"^ERROR: [^:]*:(\d+): (.*)$")
+
+
+def _glslang_error(log: str, bf: BrdfFile) -> BrdfxError:
+    """glslang's first error, at the file's line (the snippet follows `#line 1`)."""
+    for ln in log.splitlines():
+        m = _GLSLANG.match(ln)
+        if m:
+            return BrdfxError("glslang refuses it for Vulkan: " + m.group(2).strip(),
+                              bf.path, bf.file_line(int(m.group(1))))
+    return BrdfxError("glslang refuses it for Vulkan: " + " ".join(log.split())[:200],
+                      bf.path)
+
+
+class VulkanProgram:
+    """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on Vulkan."""
+
+    def __init__(self, bf: BrdfFile, max_work: int | None = None):
+        from .gl import uniform_values
+        from .isa import amd
+        self.file, self.max_work = bf, max_work
+        self._uniforms = uniform_values
+        counted = []
+        check_work(bf, max_work, counted)
+        self._counted = counted[0] if counted else None
+        self.source = amd.file_glsl(bf.parameters, bf.shader).replace("writeonly buffer",
+                                                                      "buffer")
+        try:
+            code = amd.spirv(self.source)
+        except amd.CompileError as exc:
+            raise _glslang_error(str(exc), bf) from None
+        self.dev, self.device = device()
+        import wgpu
+        try:
+            module = self.dev.create_shader_module(code=code)
+            u, s = wgpu.BufferBindingType.uniform, wgpu.BufferBindingType.storage
+            kinds = [u, wgpu.BufferBindingType.read_only_storage, s, u]
+            self.layout = self.dev.create_bind_group_layout(entries=[
+                {"binding": k, "visibility": wgpu.ShaderStage.COMPUTE,
+                 "buffer": {"type": t}} for k, t in enumerate(kinds)])
+            self.pipeline = self.dev.create_compute_pipeline(
+                layout=self.dev.create_pipeline_layout(bind_group_layouts=[self.layout]),
+                compute={"module": module, "entry_point": "main"})
+        except Exception as exc:          # naga or wgpu refuses the SPIR-V
+            raise BrdfxError(f"wgpu refuses its SPIR-V: {_readable(exc)}", bf.path) from None
+
+    @property
+    def parameters(self):
+        return self.file.parameters
+
+    def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
+                 precision="float32"):
+        """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
+        if precision != "float32":
+            raise BrdfxError(f"the vulkan backend computes in float32 only, not {precision}")
+        arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float32)
+                                       for a in (L, V, N, X, Y)))
+        shape = arrays[0].shape[:-1]
+        count = int(np.prod(shape)) if shape else 1
+        data = np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
+        values = self._uniforms(self.file, params)
+        if self._counted is not None:
+            self._counted.evaluate(*arrays, params=params,
+                                   max_work=work.current(self.max_work))
+        block = _std140(self.parameters, values)
+        out = np.empty((count, 3), np.float32)
+        for start in range(0, count, CHUNK):
+            stop = min(count, start + CHUNK)
+            out[start:stop] = self._dispatch(data[start:stop], block)
+        return out.reshape(*shape, 3)
+
+    def _dispatch(self, data: np.ndarray, block: bytes) -> np.ndarray:
+        import wgpu
+        n = len(data)
+        groups = -(-n // LOCAL_SIZE)
+        lanes = groups * LOCAL_SIZE       # every lane of the last group in bounds
+        padded = np.zeros((lanes, 15), np.float32)
+        padded[:n] = data
+        usage = wgpu.BufferUsage
+        bufs = [self.dev.create_buffer_with_data(data=block.ljust(256, b"\0"),
+                                                 usage=usage.UNIFORM),
+                self.dev.create_buffer_with_data(data=padded.tobytes(), usage=usage.STORAGE),
+                self.dev.create_buffer(size=lanes * 12,
+                                       usage=usage.STORAGE | usage.COPY_SRC),
+                self.dev.create_buffer_with_data(data=bytes(4096), usage=usage.UNIFORM)]
+        group = self.dev.create_bind_group(layout=self.layout, entries=[
+            {"binding": k, "resource": {"buffer": b, "offset": 0, "size": b.size}}
+            for k, b in enumerate(bufs)])
+        enc = self.dev.create_command_encoder()
+        pass_ = enc.begin_compute_pass()
+        pass_.set_pipeline(self.pipeline)
+        pass_.set_bind_group(0, group)
+        pass_.dispatch_workgroups(groups, 1, 1)
+        pass_.end()
+        self.dev.queue.submit([enc.finish()])
+        got = np.frombuffer(self.dev.queue.read_buffer(bufs[2]), np.float32)
+        return got.reshape(lanes, 3)[:n]
