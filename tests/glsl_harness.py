@@ -161,6 +161,23 @@ def crosscheck(brdf, glprog, rng, n=2000, hemisphere=True, params=None, frame=Fa
     return compare(ev32, ev64, gl, dev, edge), (full, params, ev32, ev64, gl)
 
 
+def assert_agrees(brdf, prog, name, trials, n, hemisphere, frame, seed, who="mesa"):
+    """crosscheck() trials times (the first at the file's defaults, the others at random
+    slider values); pytest.fail naming the first lane that disagrees."""
+    import pytest
+    rng = np.random.default_rng(seed)
+    for trial in range(trials):
+        params = {p.name: p.default for p in brdf.parameters} if trial == 0 else None
+        bad, (dirs, params, e32, e64, got) = crosscheck(
+            brdf, prog, rng, n=n, hemisphere=hemisphere and trial % 2 == 0,
+            params=params, frame=frame)
+        if len(bad):
+            i = bad[0]
+            pytest.fail(f"{name}: {len(bad)} of {n} lanes disagree (trial {trial}, params "
+                        f"{params}); first: L={dirs[0][i]} V={dirs[1][i]} N={dirs[2][i]} "
+                        f"evaluator={e32[i]} float64={e64[i]} {who}={got[i]}")
+
+
 # ---------------------------------------------------------------- loader fuzzing
 FUZZ_TOKENS = ["(", ")", "{", "}", "[", "]", ";", ",", ".", "=", "+=", "*=", "++", "--",
                "?", ":", "&&", "||", "!", "-", "*", "/", "%", "<<", "<", "==", "0", "1.5",

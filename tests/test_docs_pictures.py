@@ -3,13 +3,11 @@ this runs it (into a temporary folder) and checks that each view was captured, d
 and shown in docs/views-and-page.md from the file the script writes there."""
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 import sys
 
 import numpy as np
-import pytest
 
 from test_view_driven import launch
 from viewhelpers import ROOT

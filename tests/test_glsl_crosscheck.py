@@ -22,7 +22,7 @@ from brdfexplorer_export.backends import gl
 from brdfexplorer_export.brdf.file import load_file
 from brdfexplorer_export.glsl.program import from_file
 
-from glsl_harness import compare, crosscheck
+from glsl_harness import assert_agrees, compare
 
 HERE = os.path.dirname(__file__)
 CORPUS = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf")))
@@ -38,21 +38,8 @@ def glctx(gl_context):
 
 def _check(path, trials, n, hemisphere, frame, seed):
     bf = load_file(path)
-    brdf = from_file(bf)
-    prog = gl.GLProgram(bf)
-    rng = np.random.default_rng(seed)
-    for trial in range(trials):
-        # first trial at the file's defaults, the others at random slider values
-        params = {p.name: p.default for p in brdf.parameters} if trial == 0 else None
-        bad, (dirs, params, e32, e64, g) = crosscheck(
-            brdf, prog, rng, n=n, hemisphere=hemisphere and trial % 2 == 0,
-            params=params, frame=frame)
-        if len(bad):
-            i = bad[0]
-            pytest.fail(f"{os.path.basename(path)}: {len(bad)} of {n} lanes disagree "
-                        f"(trial {trial}, params {params}); first: L={dirs[0][i]} "
-                        f"V={dirs[1][i]} N={dirs[2][i]} evaluator={e32[i]} "
-                        f"float64={e64[i]} mesa={g[i]}")
+    assert_agrees(from_file(bf), gl.GLProgram(bf), os.path.basename(path), trials, n,
+                  hemisphere, frame, seed)
 
 
 @pytest.mark.parametrize("path", CORPUS, ids=[os.path.basename(p) for p in CORPUS])

@@ -15,7 +15,7 @@ from brdfexplorer_export import scene
 from brdfexplorer_export.brdf.file import load_file
 from brdfexplorer_export.views import geometry, web
 from test_scene import furnace_quadrature
-from test_view_driven import WAIT_MS, launch, open_page, section
+from test_view_driven import WAIT_MS, browser, open_page, section  # noqa: F401 (a fixture)
 from viewhelpers import BRDFS
 
 FILES = [str(BRDFS / "blinn_phong.brdf"), str(BRDFS / "paper_combined.brdf")]
@@ -32,14 +32,6 @@ vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)
 }
 ::end shader
 """
-
-
-@pytest.fixture(scope="module")
-def browser():
-    pw, b = launch()
-    yield b
-    b.close()
-    pw.stop()
 
 
 @pytest.fixture(scope="module")

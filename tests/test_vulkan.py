@@ -15,7 +15,7 @@ import pytest
 from brdfexplorer_export.backends import BackendUnavailable, open_brdf
 from brdfexplorer_export.errors import BrdfxError
 from brdfexplorer_export.glsl import program
-from glsl_harness import crosscheck
+from glsl_harness import assert_agrees
 
 HERE = os.path.dirname(__file__)
 CORPUS = sorted(glob.glob(os.path.join(HERE, "glsl_corpus", "*.brdf")))
@@ -60,22 +60,12 @@ def agrees(path, trials, n, hemisphere, frame, seed) -> bool:
         assert name not in REFUSED or REFUSED[name] in text, text
         return False
     assert name not in REFUSED, f"{name} runs on Vulkan now: take it out of REFUSED"
-    brdf = program.load(path)
-    rng = np.random.default_rng(seed)
     if name in OPEN:
         got = prog.evaluate(np.array([[0.0, 0.6, 0.8]]), np.array([[0.6, 0.0, 0.8]]))
         assert got.shape == (1, 3)
         return True
-    for trial in range(trials):
-        params = {p.name: p.default for p in brdf.parameters} if trial == 0 else None
-        bad, (dirs, params, e32, e64, got) = crosscheck(
-            brdf, prog, rng, n=n, hemisphere=hemisphere and trial % 2 == 0,
-            params=params, frame=frame)
-        if len(bad):
-            i = bad[0]
-            pytest.fail(f"{name}: {len(bad)} of {n} lanes disagree (trial {trial}, params "
-                        f"{params}); first: L={dirs[0][i]} V={dirs[1][i]} N={dirs[2][i]} "
-                        f"evaluator={e32[i]} float64={e64[i]} vulkan={got[i]}")
+    assert_agrees(program.load(path), prog, name, trials, n, hemisphere, frame, seed,
+                  "vulkan")
     return True
 
 

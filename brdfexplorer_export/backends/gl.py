@@ -215,6 +215,14 @@ def uniform_values(bf: BrdfFile, params: dict | None = None) -> dict:
     return out
 
 
+def lanes(L, V, N, X, Y):
+    """(the five broadcast float32 arrays, their lane shape, (count, 15) rows L V N X Y)."""
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float32) for a in (L, V, N, X, Y)))
+    shape = arrays[0].shape[:-1]
+    count = int(np.prod(shape)) if shape else 1
+    return arrays, shape, np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
+
+
 class GLProgram:
     """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on the GL device."""
 
@@ -243,11 +251,8 @@ class GLProgram:
         """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
         if precision != "float32":
             raise BrdfxError(f"the GL backend computes in float32 only, not {precision}")
-        arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float32)
-                                       for a in (L, V, N, X, Y)))
-        shape = arrays[0].shape[:-1]
-        count = int(np.prod(shape)) if shape else 1
-        data = np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
+        arrays, shape, data = lanes(L, V, N, X, Y)
+        count = len(data)
         uniforms = self.uniforms(params)
         if self._counted is not None:
             self._counted.evaluate(*arrays, params=params,

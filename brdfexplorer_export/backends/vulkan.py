@@ -114,10 +114,10 @@ class VulkanProgram:
     """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on Vulkan."""
 
     def __init__(self, bf: BrdfFile, max_work: int | None = None):
-        from .gl import uniform_values
+        from .gl import lanes, uniform_values
         from .isa import amd
         self.file, self.max_work = bf, max_work
-        self._uniforms = uniform_values
+        self._uniforms, self._lanes = uniform_values, lanes
         counted = []
         check_work(bf, max_work, counted)
         self._counted = counted[0] if counted else None
@@ -151,11 +151,8 @@ class VulkanProgram:
         """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
         if precision != "float32":
             raise BrdfxError(f"the vulkan backend computes in float32 only, not {precision}")
-        arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float32)
-                                       for a in (L, V, N, X, Y)))
-        shape = arrays[0].shape[:-1]
-        count = int(np.prod(shape)) if shape else 1
-        data = np.concatenate([a.reshape(count, 3) for a in arrays], axis=1)
+        arrays, shape, data = self._lanes(L, V, N, X, Y)
+        count = len(data)
         values = self._uniforms(self.file, params)
         if self._counted is not None:
             self._counted.evaluate(*arrays, params=params,
