@@ -110,6 +110,72 @@ def _glslang_error(log: str, bf: BrdfFile) -> BrdfxError:
                       bf.path)
 
 
+class Kernel:
+    """A compute pipeline of SPIR-V (bytes) or WGSL (str): bindings 0, 1 ... of set 0
+    the buffers of `kinds` ("uniform", "read", "write"), run over lanes of 64."""
+
+    def __init__(self, code, kinds, entry: str, what: str, path):
+        import wgpu
+        self.dev, self.device = device()
+        self.kinds = kinds
+        types = {"uniform": wgpu.BufferBindingType.uniform,
+                 "read": wgpu.BufferBindingType.read_only_storage,
+                 "write": wgpu.BufferBindingType.storage}
+        try:
+            module = self.dev.create_shader_module(code=code)
+            self.layout = self.dev.create_bind_group_layout(entries=[
+                {"binding": k, "visibility": wgpu.ShaderStage.COMPUTE,
+                 "buffer": {"type": types[t]}} for k, t in enumerate(kinds)])
+            self.pipeline = self.dev.create_compute_pipeline(
+                layout=self.dev.create_pipeline_layout(bind_group_layouts=[self.layout]),
+                compute={"module": module, "entry_point": entry})
+        except Exception as exc:          # naga or wgpu refuses the module
+            raise BrdfxError(f"wgpu refuses {what}: {_readable(exc)}", path) from None
+
+    def run(self, rows: np.ndarray, fixed: dict) -> np.ndarray:
+        """(count, 3) float32 out of (count, 15) direction rows, chunk by chunk; fixed:
+        {binding: bytes} of the other inputs; the "write" binding gets the colours."""
+        out = np.empty((len(rows), 3), np.float32)
+        for start in range(0, len(rows), CHUNK):
+            stop = min(len(rows), start + CHUNK)
+            out[start:stop] = self._dispatch(rows[start:stop], fixed)
+        return out
+
+    def _dispatch(self, rows: np.ndarray, fixed: dict) -> np.ndarray:
+        import wgpu
+        n = len(rows)
+        groups = -(-n // LOCAL_SIZE)
+        lanes = groups * LOCAL_SIZE       # every lane of the last group in bounds
+        usage = wgpu.BufferUsage
+        bufs = []
+        for k, kind in enumerate(self.kinds):
+            if kind == "write":
+                bufs.append(self.dev.create_buffer(size=lanes * 12,
+                                                   usage=usage.STORAGE | usage.COPY_SRC))
+                continue
+            data = fixed.get(k)
+            if data is None:              # the directions, padded to whole groups
+                padded = np.zeros((lanes, 15), np.float32)
+                padded[:n] = rows
+                data = padded.tobytes()
+            flag = usage.UNIFORM if kind == "uniform" else usage.STORAGE
+            bufs.append(self.dev.create_buffer_with_data(data=data.ljust(256, b"\0"),
+                                                         usage=flag))
+        group = self.dev.create_bind_group(layout=self.layout, entries=[
+            {"binding": k, "resource": {"buffer": b, "offset": 0, "size": b.size}}
+            for k, b in enumerate(bufs)])
+        enc = self.dev.create_command_encoder()
+        pass_ = enc.begin_compute_pass()
+        pass_.set_pipeline(self.pipeline)
+        pass_.set_bind_group(0, group)
+        pass_.dispatch_workgroups(groups, 1, 1)
+        pass_.end()
+        self.dev.queue.submit([enc.finish()])
+        wrote = self.kinds.index("write")
+        got = np.frombuffer(self.dev.queue.read_buffer(bufs[wrote]), np.float32)
+        return got.reshape(lanes, 3)[:n]
+
+
 class VulkanProgram:
     """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on Vulkan."""
 
@@ -127,20 +193,11 @@ class VulkanProgram:
             code = amd.spirv(self.source)
         except amd.CompileError as exc:
             raise _glslang_error(str(exc), bf) from None
-        self.dev, self.device = device()
-        import wgpu
-        try:
-            module = self.dev.create_shader_module(code=code)
-            u, s = wgpu.BufferBindingType.uniform, wgpu.BufferBindingType.storage
-            kinds = [u, wgpu.BufferBindingType.read_only_storage, s, u]
-            self.layout = self.dev.create_bind_group_layout(entries=[
-                {"binding": k, "visibility": wgpu.ShaderStage.COMPUTE,
-                 "buffer": {"type": t}} for k, t in enumerate(kinds)])
-            self.pipeline = self.dev.create_compute_pipeline(
-                layout=self.dev.create_pipeline_layout(bind_group_layouts=[self.layout]),
-                compute={"module": module, "entry_point": "main"})
-        except Exception as exc:          # naga or wgpu refuses the SPIR-V
-            raise BrdfxError(f"wgpu refuses its SPIR-V: {_readable(exc)}", bf.path) from None
+        # amd's wrapper: the parameters' block, the directions, the colours, and the
+        # snippet's own loose uniforms (glslang -R), zero as BRDF Explorer leaves them
+        self.kernel = Kernel(code, ["uniform", "read", "write", "uniform"], "main",
+                             "its SPIR-V", bf.path)
+        self.device = self.kernel.device
 
     @property
     def parameters(self):
@@ -152,41 +209,9 @@ class VulkanProgram:
         if precision != "float32":
             raise BrdfxError(f"the vulkan backend computes in float32 only, not {precision}")
         arrays, shape, data = self._lanes(L, V, N, X, Y)
-        count = len(data)
         values = self._uniforms(self.file, params)
         if self._counted is not None:
             self._counted.evaluate(*arrays, params=params,
                                    max_work=work.current(self.max_work))
         block = _std140(self.parameters, values)
-        out = np.empty((count, 3), np.float32)
-        for start in range(0, count, CHUNK):
-            stop = min(count, start + CHUNK)
-            out[start:stop] = self._dispatch(data[start:stop], block)
-        return out.reshape(*shape, 3)
-
-    def _dispatch(self, data: np.ndarray, block: bytes) -> np.ndarray:
-        import wgpu
-        n = len(data)
-        groups = -(-n // LOCAL_SIZE)
-        lanes = groups * LOCAL_SIZE       # every lane of the last group in bounds
-        padded = np.zeros((lanes, 15), np.float32)
-        padded[:n] = data
-        usage = wgpu.BufferUsage
-        bufs = [self.dev.create_buffer_with_data(data=block.ljust(256, b"\0"),
-                                                 usage=usage.UNIFORM),
-                self.dev.create_buffer_with_data(data=padded.tobytes(), usage=usage.STORAGE),
-                self.dev.create_buffer(size=lanes * 12,
-                                       usage=usage.STORAGE | usage.COPY_SRC),
-                self.dev.create_buffer_with_data(data=bytes(4096), usage=usage.UNIFORM)]
-        group = self.dev.create_bind_group(layout=self.layout, entries=[
-            {"binding": k, "resource": {"buffer": b, "offset": 0, "size": b.size}}
-            for k, b in enumerate(bufs)])
-        enc = self.dev.create_command_encoder()
-        pass_ = enc.begin_compute_pass()
-        pass_.set_pipeline(self.pipeline)
-        pass_.set_bind_group(0, group)
-        pass_.dispatch_workgroups(groups, 1, 1)
-        pass_.end()
-        self.dev.queue.submit([enc.finish()])
-        got = np.frombuffer(self.dev.queue.read_buffer(bufs[2]), np.float32)
-        return got.reshape(lanes, 3)[:n]
+        return self.kernel.run(data, {0: block, 3: bytes(4096)}).reshape(*shape, 3)

@@ -221,7 +221,7 @@ class GlslesPrinter(Printer):
             text = super().expr(e, P_ASSIGN)
             name = f"brdfx_t{self._ntemps}"
             self._ntemps += 1
-            self._hoisted.append(f"{declaration(e.type, name)} = {text};\n")
+            self._hoisted.append(f"{self.declaration(e.type, name)} = {text};\n")
             return name
         return super().expr(e, prec)
 
