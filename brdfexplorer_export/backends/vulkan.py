@@ -51,9 +51,14 @@ def missing() -> str | None:
     return None
 
 
-@functools.cache
 def device():
-    """(wgpu device, adapter description) of the first Vulkan adapter."""
+    """(wgpu device, adapter description) of the first Vulkan adapter, one per process
+    (a forked worker must not use its parent's)."""
+    return _device(os.getpid())
+
+
+@functools.cache
+def _device(pid: int):
     why = missing()
     if why:
         raise VulkanUnavailable(why)
