@@ -36,8 +36,8 @@ layout(std430, binding = 5) readonly buffer BrdfxPdf {{ float brdfx_pdf[]; }};
 #endif
 """
 
-# BRDF Explorer's sample sequence and cube points, in GLSL that both GL 4.3 and GLSL
-# ES 3.00 (the page's lit object, views/web) compile
+# BRDF Explorer's sample sequence, cube points and per-pixel frame, in GLSL that both
+# GL 4.3 and GLSL ES 3.00 (the page's lit object, views/web) compile
 SEQUENCE = """uint brdfx_hash(uint x, uint y)
 {
     uint seed = (x * 1664525u + y + 1013904223u) * 1664525u;
@@ -69,6 +69,25 @@ vec3 brdfx_cube_point(float u, float v)
     if (face == 3) return vec3(s, -1.0, t);
     if (face == 4) return vec3(s, t, 1.0);
     return vec3(-s, t, -1.0);
+}
+// a pixel's tangent frame (t, b, n) from its eye-space normal n; returns the view
+// vector, (0, 0, 1) in eye space, in that frame
+vec3 brdfx_frame(vec3 n, out vec3 t, out vec3 b)
+{
+    vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+    t = normalize(cross(up, n));
+    b = cross(n, t);
+    return vec3(t.z, b.z, n.z);
+}
+// the cube point of (u, v): its eye-space direction Le, L in the frame (t, b, n), and
+// the sample's weight max(L.z, 0) * 24 |p|^-3
+float brdfx_cube_sample(float u, float v, vec3 t, vec3 b, vec3 n, out vec3 Le, out vec3 L)
+{
+    vec3 p = brdfx_cube_point(u, v);
+    Le = normalize(p);
+    L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
+    float r2 = dot(p, p);
+    return max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2)));
 }
 """
 
@@ -109,10 +128,8 @@ void main()
     if (i >= brdfx_count)
         return;
     vec3 n = vec3(brdfx_n[3u * i], brdfx_n[3u * i + 1u], brdfx_n[3u * i + 2u]);
-    vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-    vec3 t = normalize(cross(up, n));
-    vec3 b = cross(n, t);
-    vec3 V = vec3(t.z, b.z, n.z);          // (0, 0, 1) in the tangent frame
+    vec3 t, b;
+    vec3 V = brdfx_frame(n, t, b);
 BRDFX_SUMS
 #if BRDFX_IBL
     uint s1 = brdfx_hash(uint(brdfx_p[2u * i]), uint(brdfx_p[2u * i + 1u]));
@@ -138,17 +155,15 @@ BRDFX_SUMS
         u = (float(col) + in_col) / float(6 * brdfx_face);
         weight = 1.0 / brdfx_pdf[row * 6 * brdfx_face + col];
 #endif
-        vec3 p = brdfx_cube_point(u, v);
-        vec3 Le = normalize(p);
-        vec3 L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
-        float r2 = dot(p, p);
+        vec3 Le, L;
+        float w = brdfx_cube_sample(u, v, t, b, n, Le, L);
 #if BRDFX_TABLE
         vec3 env = brdfx_texel(u, v);
 #else
         vec3 env = brdfx_env(Le);
 #endif
         // shared by every file of the pass: the direction, its environment, its weight
-        vec3 light = env * (max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2))) * weight);
+        vec3 light = env * (w * weight);
 BRDFX_EACH_SAMPLE
     }
 #else

@@ -42,11 +42,8 @@ vec4 brdfx_object() {
         vec3 e = brdfx_mode == 4 ? vec3(0.1) : brdfx_environment(d, 0.0, 0.0);
         return vec4(e * float(brdfx_mode == 4 ? 1 : 15 * brdfx_passes), 0.0);
     }
-    vec3 n = g.xyz;
-    vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-    vec3 t = normalize(cross(up, n));
-    vec3 b = cross(n, t);
-    vec3 V = vec3(t.z, b.z, n.z);
+    vec3 n = g.xyz, t, b;
+    vec3 V = brdfx_frame(n, t, b);
     vec3 N = vec3(0.0, 0.0, 1.0), X = vec3(1.0, 0.0, 0.0), Y = vec3(0.0, 1.0, 0.0);
     if (brdfx_mode == 4) {
         vec3 L = vec3(dot(brdfx_L, t), dot(brdfx_L, b), dot(brdfx_L, n));
@@ -64,11 +61,9 @@ vec4 brdfx_object() {
             int k = brdfx_first + q + 271 * j;
             float u = fract(u0 + float(k) / 4065.0);
             float v = brdfx_radical_inverse(uint(k) ^ s2);
-            vec3 p = brdfx_cube_point(u, v);
-            vec3 Le = normalize(p);
-            vec3 L = vec3(dot(Le, t), dot(Le, b), dot(Le, n));
-            float r2 = dot(p, p);
-            vec3 light = brdfx_environment(Le, u, v) * (max(L.z, 0.0) * (24.0 / (r2 * sqrt(r2))));
+            vec3 Le, L;
+            float w = brdfx_cube_sample(u, v, t, b, n, Le, L);
+            vec3 light = brdfx_environment(Le, u, v) * w;
             vec3 f = BRDFX_ENTRY(L, V, N, X, Y);
             if (!(any(isnan(f)) || any(isinf(f)))) sum += light * max(f, vec3(0.0));
         }
