@@ -220,3 +220,59 @@ class VulkanProgram:
                                    max_work=work.current(self.max_work))
         block = _std140(self.parameters, values)
         return self.kernel.run(data, {0: block, 3: bytes(4096)}).reshape(*shape, 3)
+
+
+LANGUAGES = ("hlsl", "wgsl")
+
+
+def hlsl_spirv(text: str) -> bytes:
+    """SPIR-V of an HLSL translation: glslangValidator -D -V -S comp -e brdfx_eval."""
+    import subprocess
+    with tempfile.TemporaryDirectory(prefix="brdfx-hlsl-") as d:
+        src, out = os.path.join(d, "x.hlsl"), os.path.join(d, "x.spv")
+        with open(src, "w") as f:
+            f.write(text)
+        r = subprocess.run(["glslangValidator", "-D", "-V", "-S", "comp", "-e", "brdfx_eval",
+                            src, "-o", out], capture_output=True, text=True)
+        if r.returncode:
+            errors = [ln for ln in (r.stdout + r.stderr).splitlines() if "ERROR" in ln]
+            raise BrdfxError("glslang refuses the HLSL translation: "
+                             + (errors[0] if errors else r.stdout.strip()[-200:]))
+        with open(out, "rb") as f:
+            return f.read()
+
+
+class TranslationProgram:
+    """A loaded program.BRDF's HLSL or WGSL translation (glsl/emit: the contract of
+    `brdfx translate`), run on Vulkan: HLSL through glslang's HLSL front end to SPIR-V,
+    WGSL as it is, with evaluate(L, V, N, X, Y, params) as the other backends'."""
+
+    def __init__(self, brdf, language: str):
+        from ..glsl import emit
+        if language not in LANGUAGES:
+            raise BrdfxError(f"unknown language {language!r} (known: {', '.join(LANGUAGES)})")
+        why = missing()
+        if why:
+            raise VulkanUnavailable(why)
+        self.brdf, self.language = brdf, language
+        self.source = emit.translate(brdf, language)
+        try:
+            code = hlsl_spirv(self.source) if language == "hlsl" else self.source
+        except BrdfxError as exc:
+            raise BrdfxError(exc.message, brdf.path) from None
+        self.kernel = Kernel(code, ["read", "read", "write"], "brdfx_eval",
+                             f"the {language.upper()} translation", brdf.path)
+
+    @property
+    def parameters(self):
+        return self.brdf.parameters
+
+    def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
+                 precision="float32"):
+        from . import host
+        if precision != "float32":
+            raise BrdfxError(f"the {self.language} translation computes in float32 only")
+        shape = np.broadcast_shapes(*(np.shape(a) for a in (L, V, N, X, Y)))[:-1]
+        rows = host.directions(L, V, N, X, Y)
+        values = host.parameter_values(self.parameters, params)
+        return self.kernel.run(rows, {1: values.tobytes()}).reshape(*shape, 3)

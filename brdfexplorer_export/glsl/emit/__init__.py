@@ -4,6 +4,7 @@
     cuda.py      CUDA C++ for NVRTC (or, host=True, plain C++17), types and built-ins
                  in cuda_header.py
     glsles.py    GLSL ES 3.00 for WebGL2 (brdfx view)
+    hlsl.py      HLSL with a compute entry brdfx_eval (glslang -D compiles it)
 
     text = translate("x.brdf", "cuda", host=True)   # what `brdfx translate` writes
 """
@@ -14,9 +15,9 @@ import os
 from ...brdf.file import BrdfFile
 from ...errors import BrdfxError
 from .. import program
-from . import cuda, glsles
+from . import cuda, glsles, hlsl
 
-DIALECTS = ("cuda", "glsles")
+DIALECTS = ("cuda", "glsles", "hlsl")
 
 
 def translate(path_or_loaded_file, to: str, host: bool = False) -> str:
@@ -27,7 +28,9 @@ def translate(path_or_loaded_file, to: str, host: bool = False) -> str:
       `extern "C" void brdfx_eval(int count, const float *dirs, const float *params,
       float *out)` (cuda.CudaPrinter.host_entry);
     - "glsles": GLSL ES 3.00 (what `brdfx view` compiles in the browser): the
-      parameters' uniforms, the file's code and brdfx_init()."""
+      parameters' uniforms, the file's code and brdfx_init();
+    - "hlsl": HLSL, the file's code and a compute entry brdfx_eval (hlsl.py: set 0,
+      binding 0 the directions, 1 the parameters, 2 the colours out)."""
     if to not in DIALECTS:
         raise BrdfxError(f"unknown dialect {to!r} (known: {', '.join(DIALECTS)})")
     if host and to != "cuda":
@@ -41,4 +44,6 @@ def translate(path_or_loaded_file, to: str, host: bool = False) -> str:
         brdf = program.load(os.fspath(src))
     if to == "cuda":
         return cuda.translate(brdf, host=host, entry="brdfx_eval")
+    if to == "hlsl":
+        return hlsl.translate(brdf)
     return glsles.source(brdf)

@@ -1,0 +1,378 @@
+"""HLSL (for Unreal, Unity and DXC; glslang's HLSL front end compiles it to SPIR-V)
+printed from the resolved syntax tree, with one compute entry point:
+
+    text = translate(brdf)    # the whole file + brdfx_eval
+
+The contract of every translation's entry (the CUDA host entry's): `brdfx_eval`,
+64 threads a group; set 0, binding 0 = directions (15 floats a sample: L, V, N, X, Y),
+binding 1 = parameters (file order; a colour 3 floats, a bool one float 0 or 1),
+binding 2 = the colours out (3 floats a sample); the sample count is the output's
+length / 3. `[[vk::binding(k, 0)]]` lets `glslangValidator -D -V -S comp -e brdfx_eval`
+compile it unchanged.
+
+The printer is the GLSL ES one's (glsles.py: every name prefixed and unique, explicit
+conversions, loops capped at LOOP_CAP, a global initialised from a parameter assigned
+in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
+- a GLSL matrix is stored transposed (an HLSL row is a GLSL column), so `m[i]` is the
+  same column, a constructor's arguments fill it in the same order, and `M * v`,
+  `v * M`, `A * B` are `mul(v, M)`, `mul(M, v)`, `mul(B, A)`; inverse, determinant
+  and transpose commute with the transposition;
+- `==` and `!=` of vectors and matrices give one bool (all / any);
+- mod is x - y floor(x / y) (HLSL's fmod truncates), atan(y, x) is atan2(y, x), mix
+  lerp (or a select with a bool mix), fract frac, inversesqrt rsqrt, sign a float;
+- int `/` and `%` give the evaluator's (Mesa's) results where GLSL leaves them open:
+  x / 0 = 0, INT_MIN / -1 = INT_MIN, `%` of the unsigned bit patterns, x % 0 = -1;
+- a vector from one scalar is a cast `(float3)(x)` (HLSL's float3(x) is an error), an
+  array constructor is an initializer list (only where one is declared);
+- globals are `static` (a plain HLSL global is a uniform).
+"""
+from __future__ import annotations
+
+import os
+
+from .. import ast
+from ..types import Type
+from .base import P_ASSIGN, P_POSTFIX, PREC, EmitError, fresh_run
+from .glsles import GlslesPrinter, STEPS, INIT, float_literal as _es_float
+
+ENTRY = "brdfx_eval"
+LOCAL_SIZE = 64
+KEYWORDS = frozenset("""AppendStructuredBuffer asm asm_fragment BlendState bool break Buffer
+ByteAddressBuffer case cbuffer centroid class column_major compile compile_fragment
+CompileShader const continue ComputeShader ConsumeStructuredBuffer default DepthStencilState
+DepthStencilView discard do double DomainShader dword else export extern false float for
+fxgroup GeometryShader groupshared half Hullshader if in inline inout InputPatch int
+interface line lineadj linear LineStream matrix min16float min10float min16int min12int
+min16uint namespace nointerpolation noperspective NULL out OutputPatch packoffset pass
+pixelfragment PixelShader point PointStream precise RasterizerState RenderTargetView return
+register row_major RWBuffer RWByteAddressBuffer RWStructuredBuffer RWTexture1D sample
+sampler SamplerState SamplerComparisonState shared snorm stateblock stateblock_state static
+string struct switch StructuredBuffer tbuffer technique technique10 technique11 texture
+Texture1D Texture2D Texture3D TextureCube triangle triangleadj TriangleStream true typedef
+uniform unorm uint unsigned vector vertexfragment VertexShader void volatile while""".split())
+
+_RENAMED = {"mix": "lerp", "fract": "frac", "inversesqrt": "rsqrt", "roundEven": "round",
+            "floatBitsToInt": "asint", "intBitsToFloat": "asfloat", "bitCount": "countbits",
+            "bitfieldReverse": "reversebits", "findLSB": "firstbitlow",
+            "findMSB": "firstbithigh", "dFdx": "ddx", "dFdy": "ddy"}
+_COMPARE = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">",
+            "greaterThanEqual": ">=", "equal": "==", "notEqual": "!="}
+_HELPERS = """static int brdfx_steps = 0;
+static uint brdfx_zero = 0u;   // 0, known only at run time (see float_literal)
+// GLSL's int / and % where C's (and HLSL's) are undefined, as the evaluator gives them
+int brdfx_idiv(int a, int b) { return b == 0 ? 0 : (b == -1 ? int(0u - uint(a)) : a / b); }
+int brdfx_imod(int a, int b) { return b == 0 ? -1 : int(uint(a) % uint(b)); }
+float brdfx_asinh(float x) { return sign(x) * log(abs(x) + sqrt(x * x + 1.0)); }
+float brdfx_acosh(float x) { return log(x + sqrt(x * x - 1.0)); }
+float brdfx_atanh(float x) { return 0.5 * log((1.0 + x) / (1.0 - x)); }
+float brdfx_frexp(float x, out int e) { float f; float m = frexp(x, f); e = int(f); return m; }
+float2 brdfx_frexp(float2 x, out int2 e) { float2 f; float2 m = frexp(x, f); e = int2(f); return m; }
+float3 brdfx_frexp(float3 x, out int3 e) { float3 f; float3 m = frexp(x, f); e = int3(f); return m; }
+float4 brdfx_frexp(float4 x, out int4 e) { float4 f; float4 m = frexp(x, f); e = int4(f); return m; }
+float2x2 brdfx_inverse(float2x2 m) {
+    return float2x2(m[1][1], -m[0][1], -m[1][0], m[0][0]) / determinant(m);
+}
+float3x3 brdfx_inverse(float3x3 m) {
+    float3x3 c = float3x3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
+    return transpose(c) / dot(m[0], c[0]);
+}
+"""
+
+
+def type_name(t: Type) -> str:
+    """The HLSL name of a non-array type (a GLSL matCxR is stored as floatCxR: C rows)."""
+    if len(t.shape) == 2:
+        return f"float{t.shape[0]}x{t.shape[1]}"
+    if t.base == "void":
+        return "void"
+    return t.base + (str(t.shape[0]) if t.shape else "")
+
+
+def declaration(t: Type, name: str) -> str:
+    return f"{type_name(t)} {name}" + (f"[{t.array}]" if t.array is not None else "")
+
+
+def zero(t: Type) -> str:
+    scalar = {"float": "0.0", "int": "0", "bool": "false"}[t.base]
+    one = scalar if not t.shape else f"({type_name(t)})({scalar})"
+    if t.array is None:
+        return one
+    return "{" + ", ".join([one] * t.array) + "}"
+
+
+def float_literal(value: float) -> str:
+    # an infinity from a run-time zero: glslang folds asfloat(0x7f800000) into an
+    # infinite literal, which wgpu's SPIR-V reader refuses
+    text = _es_float(value)
+    return "asfloat(0x7f800000u | brdfx_zero)" if text.startswith("intBitsToFloat") else text
+
+
+class HlslPrinter(GlslesPrinter):
+    """The GLSL ES printer (names, loops, hoisting) with HLSL's types and semantics."""
+    reserved = KEYWORDS
+
+    def __init__(self, items, program, loop_cap):
+        self.elementwise = set()          # (name, types) of componentwise int helpers
+        self.tables = {}                  # id(symbol) -> a constant table's declaration
+        super().__init__(items, program, loop_cap)
+
+    def function(self, f):
+        text = super().function(f)
+        if f.body is None:
+            return text
+        used = {id(n.sym) for n in ast.walk(f.body) if type(n) is ast.Name
+                and getattr(n, "sym", None) is not None}
+        decls = "".join(self.indent_unit + d for k, d in self.tables.items() if k in used)
+        return text.replace("\n{\n", "\n{\n" + decls, 1) if decls else text
+
+    # ------------------------------------------------------------ types and names
+    def type_name(self, t) -> str:
+        return type_name(t)
+
+    def declaration(self, t, name):
+        return declaration(t, name)
+
+    def default_init(self, t):
+        return zero(t)
+
+    def literal(self, e):
+        if e.ltype == "float":
+            return float_literal(e.value)
+        if e.ltype == "int":
+            return str(e.value) if e.value >= 0 else f"int({e.value & 0xFFFFFFFF}u)"
+        return "true" if e.value else "false"
+
+    def convert(self, e):
+        op = e.operand
+        if isinstance(op, ast.Literal) and e.type.is_scalar and e.type.base == "float":
+            return float_literal(float(op.value))
+        return f"(({type_name(e.type)})({self.expr(op, P_ASSIGN)}))"
+
+    def swizzle(self, e, write):
+        name = e.name.translate(str.maketrans("stpq", "xyzw"))
+        return f"{self.expr(e.base, P_POSTFIX - 0.1)}.{name}"
+
+    def constructor(self, e):
+        t = e.type
+        args = [self.expr(a, P_ASSIGN) for a in e.args]
+        if t.array is not None:
+            # HLSL has array initializers only: a temporary declared just before the
+            # statement (its operands may run earlier only when they write nothing)
+            if self._hoisted is None or not all(self._pure(a) for a in e.args):
+                self._refuse(e, "an array constructor here")
+            name = f"brdfx_t{self._ntemps}"
+            self._ntemps += 1
+            self._hoisted.append(f"{declaration(t, name)} = {{{', '.join(args)}}};\n")
+            return name
+        if len(t.shape) == 2:
+            if len(e.args) == 1 and e.args[0].type.is_scalar:    # s on the diagonal
+                if not self._twice(e.args[0]):
+                    self._refuse(e, "a diagonal matrix of an operand with side effects")
+                c, r = t.shape
+                return f"{type_name(t)}(" + ", ".join(
+                    args[0] if i == j else "0.0" for i in range(c) for j in range(r)) + ")"
+            if len(e.args) == 1 and len(e.args[0].type.shape) == 2:   # resized
+                if not self._twice(e.args[0]):
+                    self._refuse(e, "a matrix resized from an operand with side effects")
+                (c, r), (sc, sr) = t.shape, e.args[0].type.shape
+                return f"{type_name(t)}(" + ", ".join(
+                    f"({args[0]})[{i}][{j}]" if i < sc and j < sr else
+                    ("1.0" if i == j else "0.0") for i in range(c) for j in range(r)) + ")"
+            return f"{type_name(t)}({', '.join(args)})"
+        if len(e.args) == 1:
+            return f"(({type_name(t)})({args[0]}))"
+        return f"{type_name(t)}({', '.join(args)})"
+
+    def _array_init(self, init) -> str | None:
+        if isinstance(init, ast.Constructor) and init.type.array is not None:
+            return "{" + ", ".join(self.expr(a, P_ASSIGN) for a in init.args) + "}"
+        return None
+
+    def s_Decl(self, s, depth, pad):
+        const = "const " if "const" in s.qualifiers else ""
+        out = []
+        for d in s.declarators:
+            init = self.default_init(d.type) if d.init is None else \
+                (self._array_init(d.init) or self.expr(d.init, P_ASSIGN))
+            self._declare_local(d.sym)
+            out.append(f"{pad}{const}{declaration(d.type, self.sym_name(d.sym))} = {init};\n")
+        return "".join(out)
+
+    def global_decl(self, sym, init):
+        name, t = self.sym_name(sym), sym.type
+        value = zero(t) if init is None else (self._array_init(init) or
+                                              self.expr(init, P_ASSIGN))
+        if sym.const and t.array is not None:
+            # a constant table is declared in each function that reads it, as glslang
+            # lays out GLSL's (a copy per use): lavapipe compiles a global (Private)
+            # table indexed at run time for minutes
+            self.tables[id(sym)] = f"const {declaration(t, name)} = {value};\n"
+            return ""
+        if sym.const:
+            return f"static const {declaration(t, name)} = {value};\n"
+        if init is None or init.const:
+            return f"static {declaration(t, name)} = {value};\n"
+        self.deferred.append(f"    {name} = {value};\n")
+        return f"static {declaration(t, name)} = {zero(t)};\n"
+
+    # ------------------------------------------------------------ operators
+    def x_Binary(self, e):
+        lt, rt, op = e.left.type, e.right.type, e.op
+        p = PREC[op]
+        if op == "*" and (len(lt.shape) == 2 or len(rt.shape) == 2) \
+                and lt.shape and rt.shape:
+            a, b = self.expr(e.left, P_ASSIGN), self.expr(e.right, P_ASSIGN)
+            return f"mul({b}, {a})", P_POSTFIX          # transposed storage
+        if op in ("==", "!=") and (lt.shape or rt.shape):
+            a, b = self.expr(e.left, p - 0.1), self.expr(e.right, p)
+            return f"{'all' if op == '==' else 'any'}({a} {op} {b})", P_POSTFIX
+        if op == "^^":
+            return f"({self.expr(e.left, P_ASSIGN)}) != ({self.expr(e.right, P_ASSIGN)})", 7
+        if op in ("/", "%") and e.type.base == "int":
+            return self._int_op(op, e.type, e.left, e.right), P_POSTFIX
+        a, b = self.expr(e.left, p - 0.1), self.expr(e.right, p)
+        return f"{a} {op} {b}", p
+
+    def _int_op(self, op, t, left, right) -> str:
+        name = "brdfx_idiv" if op == "/" else "brdfx_imod"
+        a, b = self.expr(left, P_ASSIGN), self.expr(right, P_ASSIGN)
+        if not t.shape:
+            return f"{name}({a}, {b})"
+        self.elementwise.add((name, t.shape[0]))
+        cast = f"(int{t.shape[0]})"
+        return f"{name}({cast}({a}), {cast}({b}))"
+
+    def x_Assign(self, e):
+        op, t = e.op, e.target.type
+        if op in ("*=",) and (len(t.shape) == 2 or len(e.value.type.shape) == 2) \
+                and t.shape and e.value.type.shape:
+            target = self.target(e.target)
+            return f"{target} = mul({self.expr(e.value, P_ASSIGN)}, {target})", P_ASSIGN
+        if op in ("/=", "%=") and t.base == "int":
+            target = self.target(e.target)
+            return (f"{target} = {self._int_op(op[0], t, e.target, e.value)}", P_ASSIGN)
+        return super().x_Assign(e)
+
+    # ------------------------------------------------------------ built-ins
+    def builtin_call(self, e, args):
+        name, types = e.name, [a.type for a in e.args]
+        if name == "atan" and len(args) == 2:
+            return f"atan2({args[0]}, {args[1]})"
+        if name in _COMPARE:
+            return f"(({args[0]}) {_COMPARE[name]} ({args[1]}))"
+        if name == "not":
+            return f"(!({args[0]}))"
+        if name == "mod":
+            return f"(({args[0]}) - ({args[1]}) * floor(({args[0]}) / ({args[1]})))" \
+                if self._twice(e.args[0]) and self._twice(e.args[1]) else \
+                self._refuse(e, "mod of operands with side effects")
+        if name == "mix" and types[2].base == "bool":
+            return f"(({args[2]}) ? ({args[1]}) : ({args[0]}))"
+        if name == "sign":
+            return f"(({type_name(e.type)})sign({args[0]}))"
+        if name in ("asinh", "acosh", "atanh"):
+            if types[0].shape:
+                n = types[0].shape[0]
+                return f"float{n}(" + ", ".join(
+                    f"brdfx_{name}(({args[0]})[{i}])" for i in range(n)) + ")" \
+                    if self._twice(e.args[0]) else self._refuse(e, f"vector {name}")
+            return f"brdfx_{name}({args[0]})"
+        if name == "fma":
+            return f"mad({', '.join(args)})"
+        if name == "ldexp":
+            return f"ldexp({args[0]}, (({type_name(types[0])})({args[1]})))"
+        if name == "frexp":
+            return f"brdfx_frexp({args[0]}, {args[1]})"
+        if name == "matrixCompMult":
+            return f"(({args[0]}) * ({args[1]}))"
+        if name == "inverse":
+            if types[0].shape not in ((2, 2), (3, 3)):
+                return self._refuse(e, "inverse of a 4 x 4 matrix")
+            return f"brdfx_inverse({args[0]})"
+        if name == "outerProduct":
+            c, r = types[0].shape[0], types[1].shape[0]
+            if not (self._twice(e.args[0]) and self._twice(e.args[1])):
+                return self._refuse(e, "outerProduct of operands with side effects")
+            return f"float{r}x{c}(" + ", ".join(
+                f"({args[0]}) * ({args[1]})[{i}]" for i in range(r)) + ")"
+        if name in ("uintBitsToFloat", "floatBitsToUint", "bitfieldExtract",
+                    "bitfieldInsert", "packHalf2x16", "unpackHalf2x16"):
+            return self._refuse(e, name)
+        return f"{_RENAMED.get(name, name)}({', '.join(args)})"
+
+    def _refuse(self, e, what):
+        raise EmitError(f"{what} has no HLSL translation here", e.pos)
+
+    # ------------------------------------------------------------ program
+    def run(self) -> str:
+        uniforms, reads, k = {}, [], 0
+        for sym in self.program.globals:
+            if sym.qualifier == "uniform" and sym.pos is None:
+                uniforms[sym.name] = self.sym_name(sym)
+        body = []
+        for item in self.items:
+            if isinstance(item, ast.FunctionDef):
+                body.append(self.function(item))
+            elif isinstance(item, ast.Decl):
+                body += [self.global_decl(d.sym, d.init) for d in item.declarators]
+        decls = []
+        for p in self._parameters:
+            name = uniforms.get(p.name)
+            t = {"float": "float", "bool": "bool", "color": "float3"}[p.kind]
+            if name is None:                  # a parameter the snippet never declares
+                k += 3 if p.kind == "color" else 1
+                continue
+            decls.append(f"static {t} {name};\n")
+            if p.kind == "color":
+                reads.append(f"    {name} = float3(brdfx_params[{k}], brdfx_params[{k + 1}], "
+                             f"brdfx_params[{k + 2}]);\n")
+                k += 3
+            else:
+                value = f"brdfx_params[{k}]" + (" != 0.0" if p.kind == "bool" else "")
+                reads.append(f"    {name} = {value};\n")
+                k += 1
+        helpers = _HELPERS + "".join(
+            f"int{n} {h}(int{n} a, int{n} b) {{ return int{n}("
+            + ", ".join(f"{h}(a[{i}], b[{i}])" for i in range(n)) + "); }\n"
+            for h, n in sorted(self.elementwise))
+        init = (f"void {INIT}() {{\n    {STEPS} = 0;\n{''.join(reads)}"
+                f"{''.join(self.deferred)}}}\n")
+        entry = self.function_name("BRDF")
+        read = ", ".join(f"brdfx_v(15 * i + {3 * j})" for j in range(5))
+        return (f"// {self._path}: HLSL printed by brdfx (brdfexplorer_export)\n"
+                "[[vk::binding(0, 0)]] StructuredBuffer<float> brdfx_dirs;\n"
+                "[[vk::binding(1, 0)]] StructuredBuffer<float> brdfx_params;\n"
+                "[[vk::binding(2, 0)]] RWStructuredBuffer<float> brdfx_out;\n"
+                + helpers + "".join(decls) + "".join(body) + init
+                + "float3 brdfx_v(uint k) { return float3(brdfx_dirs[k], brdfx_dirs[k + 1], "
+                  "brdfx_dirs[k + 2]); }\n"
+                f"[numthreads({LOCAL_SIZE}, 1, 1)]\n"
+                f"void {ENTRY}(uint3 brdfx_id : SV_DispatchThreadID)\n{{\n"
+                "    uint count, stride;\n    brdfx_out.GetDimensions(count, stride);\n"
+                "    uint i = brdfx_id.x;\n    if (i >= count / 3)\n        return;\n"
+                "    brdfx_zero = i & 0u;\n"
+                f"    {INIT}();\n    float3 f = {entry}({read});\n"
+                f"    if ({STEPS} > {self.loop_cap})   // a loop was cut: not a value\n"
+                "        f = (float3)(asfloat(0x7fc00000u | brdfx_zero));\n"
+                "    brdfx_out[3 * i] = f.x;\n    brdfx_out[3 * i + 1] = f.y;\n"
+                "    brdfx_out[3 * i + 2] = f.z;\n}\n")
+
+
+def translate(brdf) -> str:
+    """The HLSL of a loaded program.BRDF (BrdfxError at the file's line and column for
+    what has no HLSL form)."""
+    from ...errors import one_line_name
+    from ..compile import LOOP_CAP
+    from ..errors import GLSLError
+
+    def make():
+        p = HlslPrinter(brdf.ast, brdf.program, LOOP_CAP)
+        p._parameters = brdf.parameters
+        p._path = one_line_name(os.path.basename(str(brdf.path or "shader")))
+        return p
+    try:
+        return fresh_run(make, "run")[1]
+    except GLSLError as exc:
+        raise exc.located(brdf.path) from None
+    except EmitError as exc:
+        raise brdf.error(exc.message, exc.pos) from None
