@@ -24,7 +24,8 @@ in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
   x / 0 = 0, INT_MIN / -1 = INT_MIN, `%` of the unsigned bit patterns, x % 0 = -1;
 - a vector from one scalar is a cast `(float3)(x)` (HLSL's float3(x) is an error), an
   array constructor is an initializer list (only where one is declared);
-- globals are `static` (a plain HLSL global is a uniform).
+- globals are `static` (a plain HLSL global is a uniform);
+- HLSL evaluates both sides of `&&`, `||` and `?:`: a side that writes is refused.
 """
 from __future__ import annotations
 
@@ -226,6 +227,10 @@ class HlslPrinter(GlslesPrinter):
         if op in ("==", "!=") and (lt.shape or rt.shape):
             a, b = self.expr(e.left, p - 0.1), self.expr(e.right, p)
             return f"{'all' if op == '==' else 'any'}({a} {op} {b})", P_POSTFIX
+        if op in ("&&", "||") and not self._pure(e.right):
+            # HLSL evaluates both sides of && and || (and of ?:): a right side that
+            # writes would run where GLSL skips it
+            self._refuse(e, f"a right operand of {op} that writes")
         if op == "^^":
             return f"({self.expr(e.left, P_ASSIGN)}) != ({self.expr(e.right, P_ASSIGN)})", 7
         if op in ("/", "%") and e.type.base == "int":
@@ -252,6 +257,11 @@ class HlslPrinter(GlslesPrinter):
             target = self.target(e.target)
             return (f"{target} = {self._int_op(op[0], t, e.target, e.value)}", P_ASSIGN)
         return super().x_Assign(e)
+
+    def x_Ternary(self, e):
+        if not (self._pure(e.a) and self._pure(e.b)):
+            self._refuse(e, "a branch of ?: that writes (HLSL evaluates both)")
+        return super().x_Ternary(e)
 
     # ------------------------------------------------------------ built-ins
     def builtin_call(self, e, args):
