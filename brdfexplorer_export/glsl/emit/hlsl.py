@@ -25,7 +25,8 @@ in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
 - a vector from one scalar is a cast `(float3)(x)` (HLSL's float3(x) is an error), an
   array constructor is an initializer list (only where one is declared);
 - globals are `static` (a plain HLSL global is a uniform);
-- HLSL evaluates both sides of `&&`, `||` and `?:`: a side that writes is refused.
+- HLSL evaluates both sides of `&&`, `||` and `?:`: a side that writes is refused;
+- matrixCompMult is printed row by row (glslang reads a matrix `*` as a product).
 """
 from __future__ import annotations
 
@@ -294,7 +295,12 @@ class HlslPrinter(GlslesPrinter):
         if name == "frexp":
             return f"brdfx_frexp({args[0]}, {args[1]})"
         if name == "matrixCompMult":
-            return f"(({args[0]}) * ({args[1]}))"
+            # row by row: glslang reads HLSL's matrix `*` as a matrix product (DXC as
+            # componentwise), and a row times a row is componentwise in both
+            if not (self._twice(e.args[0]) and self._twice(e.args[1])):
+                return self._refuse(e, "matrixCompMult of operands with side effects")
+            return f"{type_name(e.type)}(" + ", ".join(
+                f"({args[0]})[{i}] * ({args[1]})[{i}]" for i in range(types[0].shape[0])) + ")"
         if name == "inverse":
             if types[0].shape not in ((2, 2), (3, 3)):
                 return self._refuse(e, "inverse of a 4 x 4 matrix")
