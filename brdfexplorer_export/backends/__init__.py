@@ -17,10 +17,11 @@ import os
 from ..brdf.file import BrdfFile, load_file
 from ..errors import BrdfxError
 
-BACKENDS = ("numpy", "gl", "vulkan")
+BACKENDS = ("numpy", "gl", "vulkan", "hlsl", "wgsl")
 BACKEND_HELP = ("numpy (the NumPy GLSL evaluator, default), gl (a real GLSL compiler: "
                 "Mesa llvmpipe or a GPU, float32 only) or vulkan (the GLSL through glslang "
-                "to SPIR-V, run by wgpu: lavapipe or a GPU, float32 only)")
+                "to SPIR-V, run by wgpu: lavapipe or a GPU, float32 only), hlsl or wgsl (the "
+                "file's HLSL or WGSL translation, run the same way)")
 
 
 class BackendUnavailable(BrdfxError):
@@ -36,12 +37,12 @@ def open_brdf(source, backend: str = "numpy"):
         from ..glsl.program import from_file, load
         return from_file(source) if isinstance(source, BrdfFile) else load(os.fspath(source))
     bf = source if isinstance(source, BrdfFile) else load_file(source)
-    if backend == "vulkan":
-        from .vulkan import VulkanProgram, VulkanUnavailable
+    if backend in ("vulkan", "hlsl", "wgsl"):
+        from .vulkan import TranslationProgram, VulkanProgram, VulkanUnavailable
         try:
-            return VulkanProgram(bf)
+            return VulkanProgram(bf) if backend == "vulkan" else TranslationProgram(bf, backend)
         except VulkanUnavailable as exc:
-            raise BackendUnavailable(f"the vulkan backend is not available: {exc.message}",
+            raise BackendUnavailable(f"the {backend} backend is not available: {exc.message}",
                                      bf.path) from None
     from .gl import GLProgram, GLUnavailable
     try:

@@ -243,35 +243,42 @@ def hlsl_spirv(text: str) -> bytes:
 
 
 class TranslationProgram:
-    """A loaded program.BRDF's HLSL or WGSL translation (glsl/emit: the contract of
-    `brdfx translate`), run on Vulkan: HLSL through glslang's HLSL front end to SPIR-V,
-    WGSL as it is, with evaluate(L, V, N, X, Y, params) as the other backends'."""
+    """A .brdf file's HLSL or WGSL translation (glsl/emit: what `brdfx translate`
+    writes, with its compute entry brdfx_eval), run on Vulkan: HLSL through glslang's
+    HLSL front end to SPIR-V, WGSL as it is (wgpu's naga reads both), with
+    evaluate(L, V, N, X, Y, params) as the other backends'. The translation's own loop
+    cap stands in for the evaluator's: a lane whose loops were cut gives NaN."""
 
-    def __init__(self, brdf, language: str):
-        from ..glsl import emit
+    def __init__(self, bf: BrdfFile, language: str):
+        from ..glsl import emit, program
         if language not in LANGUAGES:
             raise BrdfxError(f"unknown language {language!r} (known: {', '.join(LANGUAGES)})")
         why = missing()
         if why:
             raise VulkanUnavailable(why)
-        self.brdf, self.language = brdf, language
-        self.source = emit.translate(brdf, language)
-        try:
-            code = hlsl_spirv(self.source) if language == "hlsl" else self.source
-        except BrdfxError as exc:
-            raise BrdfxError(exc.message, brdf.path) from None
+        self.file, self.language = bf, language
+        self.source = emit.translate(program.from_file(bf), language)
+        code = self.source
+        if language == "hlsl":
+            try:
+                code = hlsl_spirv(self.source)
+            except BrdfxError as exc:
+                raise BrdfxError(exc.message, bf.path) from None
         self.kernel = Kernel(code, ["read", "read", "write"], "brdfx_eval",
-                             f"the {language.upper()} translation", brdf.path)
+                             f"the {language.upper()} translation", bf.path)
+        self.device = self.kernel.device
 
     @property
     def parameters(self):
-        return self.brdf.parameters
+        return self.file.parameters
 
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32"):
+        """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
         from . import host
         if precision != "float32":
-            raise BrdfxError(f"the {self.language} translation computes in float32 only")
+            raise BrdfxError(f"the {self.language} backend computes in float32 only, "
+                             f"not {precision}")
         shape = np.broadcast_shapes(*(np.shape(a) for a in (L, V, N, X, Y)))[:-1]
         rows = host.directions(L, V, N, X, Y)
         values = host.parameter_values(self.parameters, params)

@@ -5,6 +5,7 @@
                  in cuda_header.py
     glsles.py    GLSL ES 3.00 for WebGL2 (brdfx view)
     hlsl.py      HLSL with a compute entry brdfx_eval (glslang -D compiles it)
+    wgsl.py      WGSL with the same entry (wgpu's naga reads it)
 
     text = translate("x.brdf", "cuda", host=True)   # what `brdfx translate` writes
 """
@@ -15,9 +16,9 @@ import os
 from ...brdf.file import BrdfFile
 from ...errors import BrdfxError
 from .. import program
-from . import cuda, glsles, hlsl
+from . import cuda, glsles, hlsl, wgsl
 
-DIALECTS = ("cuda", "glsles", "hlsl")
+DIALECTS = ("cuda", "glsles", "hlsl", "wgsl")
 
 
 def translate(path_or_loaded_file, to: str, host: bool = False) -> str:
@@ -30,7 +31,8 @@ def translate(path_or_loaded_file, to: str, host: bool = False) -> str:
     - "glsles": GLSL ES 3.00 (what `brdfx view` compiles in the browser): the
       parameters' uniforms, the file's code and brdfx_init();
     - "hlsl": HLSL, the file's code and a compute entry brdfx_eval (hlsl.py: set 0,
-      binding 0 the directions, 1 the parameters, 2 the colours out)."""
+      binding 0 the directions, 1 the parameters, 2 the colours out);
+    - "wgsl": WGSL with the same entry and bindings (wgsl.py)."""
     if to not in DIALECTS:
         raise BrdfxError(f"unknown dialect {to!r} (known: {', '.join(DIALECTS)})")
     if host and to != "cuda":
@@ -46,4 +48,6 @@ def translate(path_or_loaded_file, to: str, host: bool = False) -> str:
         return cuda.translate(brdf, host=host, entry="brdfx_eval")
     if to == "hlsl":
         return hlsl.translate(brdf)
+    if to == "wgsl":
+        return wgsl.translate(brdf)
     return glsles.source(brdf)

@@ -115,17 +115,7 @@ class HlslPrinter(GlslesPrinter):
 
     def __init__(self, items, program, loop_cap):
         self.elementwise = set()          # (name, types) of componentwise int helpers
-        self.tables = {}                  # id(symbol) -> a constant table's declaration
         super().__init__(items, program, loop_cap)
-
-    def function(self, f):
-        text = super().function(f)
-        if f.body is None:
-            return text
-        used = {id(n.sym) for n in ast.walk(f.body) if type(n) is ast.Name
-                and getattr(n, "sym", None) is not None}
-        decls = "".join(self.indent_unit + d for k, d in self.tables.items() if k in used)
-        return text.replace("\n{\n", "\n{\n" + decls, 1) if decls else text
 
     # ------------------------------------------------------------ types and names
     def type_name(self, t) -> str:
@@ -205,11 +195,10 @@ class HlslPrinter(GlslesPrinter):
         value = zero(t) if init is None else (self._array_init(init) or
                                               self.expr(init, P_ASSIGN))
         if sym.const and t.array is not None:
-            # a constant table is declared in each function that reads it, as glslang
-            # lays out GLSL's (a copy per use): lavapipe compiles a global (Private)
-            # table indexed at run time for minutes
-            self.tables[id(sym)] = f"const {declaration(t, name)} = {value};\n"
-            return ""
+            # a constant table is a plain static (Private, initialised): wgpu's SPIR-V
+            # reader copies a `static const` or local const array at every read, which
+            # took lavapipe 98 s to compile for compare_wide.brdf (1.7 s this way)
+            return f"static {declaration(t, name)} = {value};\n"
         if sym.const:
             return f"static const {declaration(t, name)} = {value};\n"
         if init is None or init.const:
