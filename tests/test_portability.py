@@ -202,7 +202,8 @@ def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
     report = json.loads(r.stdout)
     rows = {b["backend"]: b for b in report["backends"]}
     assert list(rows) == ["evaluator float32", "evaluator float64", "Mesa GL",
-                          "Vulkan GLSL", "CUDA as host C++", "Chromium GLSL ES"]
+                          "Vulkan GLSL", "HLSL on Vulkan", "WGSL on Vulkan",
+                          "CUDA as host C++", "Chromium GLSL ES"]
     if "skipped" in rows["Mesa GL"]:
         if gl.gl_required():
             pytest.fail(rows["Mesa GL"]["skipped"])
@@ -215,10 +216,12 @@ def test_side_by_side_with_mesa_and_the_host_compiler(tmp_path):
     assert mesa["traced_to"] == {f["where"]: mesa["disagree_in_undefined"]} or \
         mesa["disagree_in_undefined"] == 0
     assert set(f["backends"]) == set(rows)
-    vk = rows["Vulkan GLSL"]          # lavapipe: llvmpipe's NaN where pow(x < 0, y)
-    if os.environ.get("BRDFX_REQUIRE_GL") == "1":
-        assert "skipped" not in vk, vk
-        assert vk["times_noise_floor"] < 16 and vk["disagree_unexplained"] == 0
+    for name in ("Vulkan GLSL", "HLSL on Vulkan", "WGSL on Vulkan"):
+        vk = rows[name]               # lavapipe: llvmpipe's NaN where pow(x < 0, y)
+        if os.environ.get("BRDFX_REQUIRE_GL") == "1":
+            assert "skipped" not in vk, vk
+            assert vk["times_noise_floor"] < 16 and vk["disagree_unexplained"] == 0, vk
+            assert f["backends"][name] is not None
     from brdfexplorer_export.backends import host
     cuda = rows["CUDA as host C++"]
     if host.compiler() is not None:   # CI has g++ or clang++

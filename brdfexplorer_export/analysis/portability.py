@@ -152,7 +152,7 @@ def _runs(evaluate, plan):
             for _, s in plan.settings]
 
 
-OTHERS = ("gl", "vulkan", "cuda-host", "browser")   # the backends besides the evaluator
+OTHERS = ("gl", "vulkan", "hlsl", "wgsl", "cuda-host", "browser")   # besides the evaluator
 
 
 class Failure(str):
@@ -170,6 +170,10 @@ def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
         rows.append(("Mesa GL", *_gl_runs(bf, plan)))
     if "vulkan" in others:
         rows.append(("Vulkan GLSL", *_gl_runs(bf, plan, "vulkan")))
+    if "hlsl" in others:
+        rows.append(("HLSL on Vulkan", *_gl_runs(bf, plan, "hlsl")))
+    if "wgsl" in others:
+        rows.append(("WGSL on Vulkan", *_gl_runs(bf, plan, "wgsl")))
     if "cuda-host" in others:
         rows.append(("CUDA as host C++", *_host_runs(brdf, plan)))
     if "browser" in others:
@@ -178,7 +182,8 @@ def backend_outputs(bf, brdf, plan, f32, others=OTHERS):
 
 
 def _gl_runs(bf, plan, backend="gl"):
-    """The file's own GLSL on Mesa GL, or on Vulkan (glslang's SPIR-V, wgpu)."""
+    """The file's own GLSL on Mesa GL or on Vulkan (glslang's SPIR-V, wgpu), or its
+    HLSL or WGSL translation on Vulkan (a translation refused is a finding too)."""
     try:
         prog = open_brdf(bf, backend)
     except BackendUnavailable as exc:

@@ -307,6 +307,64 @@ class Printer:
         return ", ".join(self.expr(x, P_SEQ) for x in e.exprs), P_SEQ
 
 
+class Conflicts:
+    """Which operands of one operation write what another reads: their order then
+    matters, and C++ and HLSL leave it to the compiler (the evaluator's is Mesa's)."""
+
+    def conflicts_init(self, program):
+        self._written = written_globals(program)
+        self._globals = frozenset(id(s) for s in program.globals)
+        self._rw_memo = {}
+        self._defs = {f.key: f for f in program.functions.values()}
+        self._calls_write = {}
+
+    def _callee_writes(self, f) -> set:
+        """The globals a call of f may write: its own writes and its callees'."""
+        if f.key not in self._calls_write:
+            self._calls_write[f.key] = set()      # GLSL has no recursion
+            d = self._defs.get(f.key)
+            if d is None or d.body is None:
+                return self._written
+            w = set(function_writes(d))
+            for callee, _ in d.calls:
+                w |= self._callee_writes(callee)
+            self._calls_write[f.key] = w
+        return self._calls_write[f.key]
+
+    def _rw(self, e):
+        """(ids of the symbols e reads, ids of those it may write)."""
+        key = id(e)
+        if key not in self._rw_memo:
+            reads, writes = set(), set()
+            for n in ast.walk(e):
+                if isinstance(n, ast.Name):
+                    reads.add(id(n.sym))
+                elif isinstance(n, ast.Assign):
+                    writes.add(id(lvalue_root(n.target).sym))
+                elif isinstance(n, (ast.Unary, ast.Postfix)) and n.op in ("++", "--"):
+                    writes.add(id(lvalue_root(n.operand).sym))
+                elif isinstance(n, ast.Call):
+                    t = n.target
+                    if isinstance(t, ast.FunctionDef):
+                        outs = [a for a, p in zip(n.args, t.params) if p.qualifier != "in"]
+                        writes |= self._callee_writes(t)
+                        reads |= self._globals             # what any function may read
+                    else:
+                        outs = [n.args[i] for i in t.outs]
+                    writes |= {id(lvalue_root(a).sym) for a in outs}
+            self._rw_memo[key] = (reads, writes)
+        return self._rw_memo[key]
+
+    def _conflict(self, operands) -> bool:
+        """Whether one operand writes what another reads or writes (then their order
+        matters, and C++ leaves it unspecified)."""
+        if all(x.pure for x in operands):
+            return False
+        rw = [self._rw(x) for x in operands]
+        return any(i != j and rw[i][1] & rw[j][0]
+                   for i in range(len(rw)) for j in range(len(rw)))
+
+
 def fresh_run(make, method: str):
     """(printer, printer.method()) for a new printer make(), with all the recursion
     the shader's nesting needs (deep.run; each attempt gets its own printer)."""
@@ -337,22 +395,26 @@ def lvalue_root(e):
 def written_globals(program) -> set:
     """ids of the global symbols some function assigns, increments or passes as out."""
     out = set()
-    root = lvalue_root
-
     for f in program.functions.values():
-        for n in ast.walk(f.body):
-            targets = []
-            if isinstance(n, ast.Assign):
-                targets.append(n.target)
-            elif isinstance(n, (ast.Unary, ast.Postfix)) and n.op in ("++", "--"):
-                targets.append(n.operand)
-            elif isinstance(n, ast.Call) and not isinstance(n.target, ast.FunctionDef):
-                targets += [n.args[i] for i in n.target.outs]
-            elif isinstance(n, ast.Call):
-                targets += [a for a, p in zip(n.args, n.target.params)
-                            if p.qualifier != "in"]
-            for t in targets:
-                r = root(t)
-                if isinstance(r, ast.Name) and r.sym.kind == "global":
-                    out.add(id(r.sym))
+        out |= function_writes(f)
+    return out
+
+
+def function_writes(f) -> set:
+    """ids of the global symbols function f itself assigns, increments or passes as out."""
+    out = set()
+    for n in ast.walk(f.body):
+        targets = []
+        if isinstance(n, ast.Assign):
+            targets.append(n.target)
+        elif isinstance(n, (ast.Unary, ast.Postfix)) and n.op in ("++", "--"):
+            targets.append(n.operand)
+        elif isinstance(n, ast.Call) and not isinstance(n.target, ast.FunctionDef):
+            targets += [n.args[i] for i in n.target.outs]
+        elif isinstance(n, ast.Call):
+            targets += [a for a, p in zip(n.args, n.target.params) if p.qualifier != "in"]
+        for t in targets:
+            r = lvalue_root(t)
+            if isinstance(r, ast.Name) and r.sym.kind == "global":
+                out.add(id(r.sym))
     return out

@@ -39,8 +39,7 @@ from ..builtins import BUILTINS
 from ..compile import LOOP_CAP
 from ..errors import GLSLError
 from ..fold import value as constant_value
-from .base import (P_ASSIGN, P_POSTFIX, EmitError, Printer, fresh_run, lvalue_root,
-                   written_globals)
+from .base import P_ASSIGN, P_POSTFIX, Conflicts, EmitError, Printer, fresh_run
 from .cuda_header import ELEM, HEADER_NAMES, INT_HELPERS, header, mat, vec
 
 NAMESPACE = "brdfx_shader"
@@ -125,7 +124,7 @@ def _lanes(e):
     return e, lanes
 
 
-class CudaPrinter(Printer):
+class CudaPrinter(Conflicts, Printer):
     reserved = (CXX_KEYWORDS | HEADER_NAMES | CUDA_C_NAMES | ENTRY_NAMES
                 | frozenset(BUILTINS) | {NAMESPACE})
 
@@ -133,9 +132,7 @@ class CudaPrinter(Printer):
         super().__init__(items, program)
         self.namespace = namespace
         self.loop_cap = loop_cap           # None: no loop guard (device code)
-        self._written = written_globals(program)
-        self._globals = frozenset(id(s) for s in program.globals)
-        self._rw_memo = {}
+        self.conflicts_init(program)
         self._ntemps = 0
         self._temps = []                   # keeps temporaries and clones alive
 
@@ -158,39 +155,6 @@ class CudaPrinter(Printer):
         return f"if (++{STEPS} > {self.loop_cap}) break;"
 
     # ------------------------------------------------------------ evaluation order
-    def _rw(self, e):
-        """(ids of the symbols e reads, ids of those it may write)."""
-        key = id(e)
-        if key not in self._rw_memo:
-            reads, writes = set(), set()
-            for n in ast.walk(e):
-                if isinstance(n, ast.Name):
-                    reads.add(id(n.sym))
-                elif isinstance(n, ast.Assign):
-                    writes.add(id(lvalue_root(n.target).sym))
-                elif isinstance(n, (ast.Unary, ast.Postfix)) and n.op in ("++", "--"):
-                    writes.add(id(lvalue_root(n.operand).sym))
-                elif isinstance(n, ast.Call):
-                    t = n.target
-                    if isinstance(t, ast.FunctionDef):
-                        outs = [a for a, p in zip(n.args, t.params) if p.qualifier != "in"]
-                        writes |= self._written        # what any function may write
-                        reads |= self._globals
-                    else:
-                        outs = [n.args[i] for i in t.outs]
-                    writes |= {id(lvalue_root(a).sym) for a in outs}
-            self._rw_memo[key] = (reads, writes)
-        return self._rw_memo[key]
-
-    def _conflict(self, operands) -> bool:
-        """Whether one operand writes what another reads or writes (then their order
-        matters, and C++ leaves it unspecified)."""
-        if all(x.pure for x in operands):
-            return False
-        rw = [self._rw(x) for x in operands]
-        return any(i != j and rw[i][1] & rw[j][0]
-                   for i in range(len(rw)) for j in range(len(rw)))
-
     @staticmethod
     def _order(operands):
         """The evaluator's order (compile.Compiler.operands): operands that write run

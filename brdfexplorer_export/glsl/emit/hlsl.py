@@ -25,16 +25,21 @@ in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
 - a vector from one scalar is a cast `(float3)(x)` (HLSL's float3(x) is an error), an
   array constructor is an initializer list (only where one is declared);
 - globals are `static` (a plain HLSL global is a uniform);
-- HLSL evaluates both sides of `&&`, `||` and `?:`: a side that writes is refused;
+- HLSL evaluates both sides of `&&`, `||` and `?:`: a side that writes is refused, and
+  so is an operand that writes what an operand left of it reads (glslang runs them left
+  to right, the evaluator writing ones first; the WGSL printer sequences them instead);
 - matrixCompMult is printed row by row (glslang reads a matrix `*` as a product).
 """
 from __future__ import annotations
 
 import os
 
+import numpy as np
+
 from .. import ast
+from ..fold import value as constant_value
 from ..types import Type
-from .base import P_ASSIGN, P_POSTFIX, PREC, EmitError, fresh_run
+from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError, fresh_run
 from .glsles import GlslesPrinter, STEPS, INIT, float_literal as _es_float
 
 ENTRY = "brdfx_eval"
@@ -67,6 +72,10 @@ int brdfx_imod(int a, int b) { return b == 0 ? -1 : int(uint(a) % uint(b)); }
 float brdfx_asinh(float x) { return sign(x) * log(abs(x) + sqrt(x * x + 1.0)); }
 float brdfx_acosh(float x) { return log(x + sqrt(x * x - 1.0)); }
 float brdfx_atanh(float x) { return 0.5 * log((1.0 + x) / (1.0 - x)); }
+float brdfx_modf(float x, out float i) { i = trunc(x); return x - i; }
+float2 brdfx_modf(float2 x, out float2 i) { i = trunc(x); return x - i; }
+float3 brdfx_modf(float3 x, out float3 i) { i = trunc(x); return x - i; }
+float4 brdfx_modf(float4 x, out float4 i) { i = trunc(x); return x - i; }
 float brdfx_frexp(float x, out int e) { float f; float m = frexp(x, f); e = int(f); return m; }
 float2 brdfx_frexp(float2 x, out int2 e) { float2 f; float2 m = frexp(x, f); e = int2(f); return m; }
 float3 brdfx_frexp(float3 x, out int3 e) { float3 f; float3 m = frexp(x, f); e = int3(f); return m; }
@@ -103,19 +112,66 @@ def zero(t: Type) -> str:
 
 
 def float_literal(value: float) -> str:
-    # an infinity from a run-time zero: glslang folds asfloat(0x7f800000) into an
-    # infinite literal, which wgpu's SPIR-V reader refuses
-    text = _es_float(value)
-    return "asfloat(0x7f800000u | brdfx_zero)" if text.startswith("intBitsToFloat") else text
+    # an infinity or NaN from a run-time zero: glslang folds asfloat(0x7f800000) into
+    # an infinite literal, which wgpu's SPIR-V reader refuses
+    with np.errstate(over="ignore"):
+        v = np.float32(value)
+    if not np.isfinite(v):
+        return f"asfloat(0x{int(np.array(v).view(np.uint32)):08x}u | brdfx_zero)"
+    return _es_float(v)
 
 
-class HlslPrinter(GlslesPrinter):
+class HlslPrinter(Conflicts, GlslesPrinter):
     """The GLSL ES printer (names, loops, hoisting) with HLSL's types and semantics."""
     reserved = KEYWORDS
 
     def __init__(self, items, program, loop_cap):
         self.elementwise = set()          # (name, types) of componentwise int helpers
         super().__init__(items, program, loop_cap)
+        self.conflicts_init(program)
+
+    def expr(self, e, prec=-1):
+        # a constant expression as the evaluator's fold stage computes it (float32):
+        # glslang folds `1.0 / 0.0` into an infinite literal, which naga refuses
+        if e.const and type(e) not in (ast.Name, ast.Literal) and e.type.array is None:
+            return self._value_text(e.type, constant_value(e, np.float32))
+        return super().expr(e, prec)
+
+    def _value_text(self, t, v):
+        flat = np.asarray(v).reshape(-1)
+        if t.base == "float":
+            parts = [float_literal(x) for x in flat]
+        elif t.base == "int":
+            parts = [str(int(x)) if x >= 0 else f"int({int(x) & 0xFFFFFFFF}u)" for x in flat]
+        else:
+            parts = ["true" if x else "false" for x in flat]
+        return parts[0] if not t.shape else f"{type_name(t)}({', '.join(parts)})"
+
+    def _writes(self, e) -> bool:
+        """Whether e may write anything (a call of a function that writes nothing does
+        not: HLSL may run it where GLSL would not)."""
+        return not e.pure and bool(self._rw(e)[1])
+
+    def _ordered(self, e, operands):
+        """Refuse operands whose order matters where the compilers' differ: glslang runs
+        an operation's operands left to right, the evaluator (as Mesa) those that write
+        first, so a pure operand left of one that writes what it reads is read at
+        another time (HLSL itself leaves the order open)."""
+        if len(operands) < 2 or all(x.pure for x in operands):
+            return
+        for j, q in enumerate(operands):
+            if not q.pure:
+                writes = self._rw(q)[1]
+                if any(p.pure and writes & self._rw(p)[0] for p in operands[:j]):
+                    self._refuse(e, "an operand that writes what an operand left of it reads")
+
+    def x_Call(self, e):
+        self._ordered(e, e.args)
+        return super().x_Call(e)
+
+    def x_Constructor(self, e):
+        self._ordered(e, e.args)
+        return super().x_Constructor(e)
 
     # ------------------------------------------------------------ types and names
     def type_name(self, t) -> str:
@@ -210,6 +266,8 @@ class HlslPrinter(GlslesPrinter):
     def x_Binary(self, e):
         lt, rt, op = e.left.type, e.right.type, e.op
         p = PREC[op]
+        if op not in ("&&", "||"):
+            self._ordered(e, [e.left, e.right])
         if op == "*" and (len(lt.shape) == 2 or len(rt.shape) == 2) \
                 and lt.shape and rt.shape:
             a, b = self.expr(e.left, P_ASSIGN), self.expr(e.right, P_ASSIGN)
@@ -217,7 +275,7 @@ class HlslPrinter(GlslesPrinter):
         if op in ("==", "!=") and (lt.shape or rt.shape):
             a, b = self.expr(e.left, p - 0.1), self.expr(e.right, p)
             return f"{'all' if op == '==' else 'any'}({a} {op} {b})", P_POSTFIX
-        if op in ("&&", "||") and not self._pure(e.right):
+        if op in ("&&", "||") and self._writes(e.right):
             # HLSL evaluates both sides of && and || (and of ?:): a right side that
             # writes would run where GLSL skips it
             self._refuse(e, f"a right operand of {op} that writes")
@@ -249,7 +307,7 @@ class HlslPrinter(GlslesPrinter):
         return super().x_Assign(e)
 
     def x_Ternary(self, e):
-        if not (self._pure(e.a) and self._pure(e.b)):
+        if self._writes(e.a) or self._writes(e.b):
             self._refuse(e, "a branch of ?: that writes (HLSL evaluates both)")
         return super().x_Ternary(e)
 
@@ -281,8 +339,8 @@ class HlslPrinter(GlslesPrinter):
             return f"mad({', '.join(args)})"
         if name == "ldexp":
             return f"ldexp({args[0]}, (({type_name(types[0])})({args[1]})))"
-        if name == "frexp":
-            return f"brdfx_frexp({args[0]}, {args[1]})"
+        if name in ("frexp", "modf"):     # naga reads neither of glslang's forms
+            return f"brdfx_{name}({args[0]}, {args[1]})"
         if name == "matrixCompMult":
             # row by row: glslang reads HLSL's matrix `*` as a matrix product (DXC as
             # componentwise), and a row times a row is componentwise in both
