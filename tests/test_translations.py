@@ -164,3 +164,12 @@ def test_a_construct_without_a_translation_is_one_line_at_its_column(tmp_path):
         text = str(got.value)
         assert text.startswith(f"{bad}:7:12: inverse of a 4 x 4 matrix has no "
                                f"{language.upper()} translation here"), text
+
+
+def test_readme_shows_the_hlsl_brdfx_prints():
+    import re
+    readme = open(os.path.join(HERE, "..", "README.md"), encoding="utf-8").read()
+    block = re.search(r"```hlsl\n(.*?)```", readme, re.S).group(1)
+    assert block.count("\n") > 5
+    assert block in emit.translate(os.path.join(HERE, "..", "brdfs", "paper_combined.brdf"),
+                                   "hlsl")
