@@ -29,12 +29,9 @@ OWN = sorted(glob.glob(os.path.join(HERE, "..", "brdfs", "*.brdf")))
 REF = os.environ.get("BRDFX_REFERENCE_BRDFS")
 SHIPPED = sorted(glob.glob(os.path.join(REF, "*.brdf"))) if REF else []
 LANGUAGES = ("hlsl", "wgsl")
-ORDER = "an operand that writes what an operand left of it reads has no HLSL translation"
 # what a translation refuses, or what its compilers refuse (one line naming the file):
 # findings of these backends
-REFUSED = {("hlsl", "builtins_bits.brdf"): "wgpu refuses the HLSL translation",
-           ("hlsl", "incdec.brdf"): "a right operand of && that writes has no HLSL",
-           ("hlsl", "write_order.brdf"): ORDER}
+REFUSED = {("hlsl", "builtins_bits.brdf"): "wgpu refuses the HLSL translation"}
 # what GLSL leaves to the compiler, where the evaluator answers as Mesa's GL does and
 # lavapipe otherwise (as on the Vulkan GLSL backend, tests/test_vulkan.py): run, not
 # compared
@@ -99,23 +96,33 @@ def test_brdf_explorers_files_translated(language):
 @pytest.mark.parametrize("language", LANGUAGES)
 def test_random_writing_expressions_translated(language):
     """40 random programs whose operands write what other operands read (the host
-    translation's, tests/test_host_translation.py): WGSL sequences the operands and
-    gives the evaluator's values for all of them; HLSL refuses those whose order
-    matters (in one line at the operation) and agrees on the others."""
+    translation's, tests/test_host_translation.py): both printers sequence the
+    operands in the evaluator's order and give its values for every one."""
     translation(OWN[0], language)
-    ran = 0
     for seed in range(40):
         bf = loads_file(random_program(seed), f"<random {seed}>")
-        try:
-            prog = open_brdf(bf, language)
-        except BrdfxError as exc:
-            assert language == "hlsl", str(exc)
-            assert "\n" not in str(exc) and ("has no HLSL translation here" in str(exc))
-            continue
-        assert_agrees(program.from_file(bf), prog, f"random {seed} ({language})", 1, 40,
-                      True, False, seed, language)
-        ran += 1
-    assert ran == 40 if language == "wgsl" else ran >= 1, ran
+        assert_agrees(program.from_file(bf), open_brdf(bf, language),
+                      f"random {seed} ({language})", 1, 40, True, False, seed, language)
+
+
+def test_a_writing_side_in_a_loops_header(tmp_path):
+    """`i < 4 && (k++ < 10)` in a for's condition: WGSL runs it as the loop's first
+    statements and agrees; HLSL has no room to sequence it there and refuses it in one
+    line at the operator."""
+    path = tmp_path / "header.brdf"
+    path.write_text("analytic\n::begin parameters\nfloat n 0 5 2\n::end parameters\n"
+                    "::begin shader\nvec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)\n{\n"
+                    "    int k = int(L.x * 12.0);\n    float s = 0.0;\n"
+                    "    for (int i = 0; i < 4 && (k++ < 10); i++) { s += V.y + float(k); }\n"
+                    "    return vec3(s, float(k), n);\n}\n::end shader\n")
+    translation(OWN[0], "wgsl")
+    bf = loads_file(path.read_text(), str(path))
+    assert_agrees(program.from_file(bf), open_brdf(bf, "wgsl"), "header.brdf (wgsl)", 2, 200,
+                  True, False, 3, "wgsl")
+    with pytest.raises(BrdfxError) as got:
+        emit.translate(str(path), "hlsl")
+    assert str(got.value) == (f"{path}:10:27: a right operand of && that writes has no HLSL "
+                              "translation here")
 
 
 @pytest.mark.parametrize("language", LANGUAGES)

@@ -55,7 +55,8 @@ COMMANDS = {
     "eval": ("eval", "evaluate a .brdf file's shader numerically (NumPy GLSL evaluator)"),
     "view": ("view", "write one HTML page that shows the files in a browser (WebGL2, each "
              "file's own GLSL)"),
-    "translate": ("translate", "the file's GLSL as CUDA C++, host C++17 or GLSL ES 3.00 source"),
+    "translate": ("translate", "the file's GLSL as CUDA C++, host C++17, GLSL ES 3.00, HLSL or "
+                  "WGSL source"),
     "cache": ("cache", "the result cache (compiler counts, errors, fits): info or clear"),
     "scene": ("scene", "BRDF Explorer's Lit Object view: the files' lobes lighting an "
               "object under an environment (Mesa)"),

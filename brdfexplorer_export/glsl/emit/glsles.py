@@ -198,7 +198,8 @@ class GlslesPrinter(Printer):
         try:
             text = super().stmt(s, depth)
             pad = indent(self.indent_unit, depth)
-            return "".join(pad + h for h in self._hoisted) + text
+            return "".join(pad + ln for h in self._hoisted
+                           for ln in h.splitlines(keepends=True)) + text
         finally:
             self._hoisted = None
 

@@ -25,9 +25,13 @@ in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
 - a vector from one scalar is a cast `(float3)(x)` (HLSL's float3(x) is an error), an
   array constructor is an initializer list (only where one is declared);
 - globals are `static` (a plain HLSL global is a uniform);
-- HLSL evaluates both sides of `&&`, `||` and `?:`: a side that writes is refused, and
-  so is an operand that writes what an operand left of it reads (glslang runs them left
-  to right, the evaluator writing ones first; the WGSL printer sequences them instead);
+- glslang runs an operation's operands left to right, the evaluator (as Mesa) the
+  writing ones first, and HLSL runs both sides of `&&`, `||` and `?:`: in an expression
+  statement, a declaration or a return, every operand that writes or calls one of the
+  snippet's functions runs first into a temporary declared before the statement, in the
+  evaluator's order, and a side of `&&`, `||` or `?:` that writes runs in an `if`; in
+  a condition or a loop's header, where there is no room for that, such a side, or an
+  operand that writes what an operand left of it reads, is refused;
 - matrixCompMult is printed row by row (glslang reads a matrix `*` as a product).
 """
 from __future__ import annotations
@@ -127,6 +131,7 @@ class HlslPrinter(Conflicts, GlslesPrinter):
 
     def __init__(self, items, program, loop_cap):
         self.elementwise = set()          # (name, types) of componentwise int helpers
+        self._root = None                 # an expression statement's own expression
         super().__init__(items, program, loop_cap)
         self.conflicts_init(program)
 
@@ -135,7 +140,63 @@ class HlslPrinter(Conflicts, GlslesPrinter):
         # glslang folds `1.0 / 0.0` into an infinite literal, which naga refuses
         if e.const and type(e) not in (ast.Name, ast.Literal) and e.type.array is None:
             return self._value_text(e.type, constant_value(e, np.float32))
+        if self._sequencing() and not e.pure and e is not self._root \
+                and e.type.base != "void" and e.type.array is None:
+            # an operand that writes or calls runs now, into a temporary declared
+            # before the statement: the evaluator's order (the writing operands first,
+            # left to right, the pure ones read after them), whatever glslang's is
+            text = self._sequenced_text(e)
+            if text.startswith("brdfx_t") and text.isidentifier():   # one already
+                return text
+            name = f"brdfx_t{self._ntemps}"
+            self._ntemps += 1
+            self._hoisted.append(f"{declaration(e.type, name)} = {text};\n")
+            return name
         return super().expr(e, prec)
+
+    def _sequencing(self) -> bool:
+        """In a statement whose operands can run in temporaries before it (an
+        expression statement, a declaration, a return; not a loop's header)."""
+        return self._hoisted is not None and not self._no_hoist
+
+    def stmt(self, s, depth):
+        saved = self._root
+        self._root = s.expr if type(s) is ast.ExprStmt else None
+        try:
+            return super().stmt(s, depth)
+        finally:
+            self._root = saved
+
+    def _sequenced_text(self, e) -> str:
+        """e's text; && and || whose right side writes, and ?: whose branch writes,
+        as ifs (only the side GLSL runs runs)."""
+        branches = None
+        if type(e) is ast.Binary and e.op in ("&&", "||") and self._writes(e.right):
+            branches = (e.left, e.right)
+        elif type(e) is ast.Ternary and (self._writes(e.a) or self._writes(e.b)):
+            branches = (e.cond, e.a, e.b)
+        if branches is None:
+            text, _ = getattr(self, "x_" + type(e).__name__)(e)
+            return text
+        name = f"brdfx_t{self._ntemps}"
+        self._ntemps += 1
+        first = self.expr(branches[0], P_ASSIGN)
+        sides = []
+        for side in branches[1:]:
+            saved, self._hoisted = self._hoisted, []
+            try:
+                text = self.expr(side, P_ASSIGN)
+                sides.append("".join("    " + h for h in self._hoisted)
+                             + f"    {name} = {text};\n")
+            finally:
+                self._hoisted = saved
+        if type(e) is ast.Ternary:
+            self._hoisted.append(f"{declaration(e.type, name)} = {zero(e.type)};\n"
+                                 f"if ({first}) {{\n{sides[0]}}} else {{\n{sides[1]}}}\n")
+        else:
+            test = name if e.op == "&&" else f"!{name}"
+            self._hoisted.append(f"bool {name} = {first};\nif ({test}) {{\n{sides[0]}}}\n")
+        return name
 
     def _value_text(self, t, v):
         flat = np.asarray(v).reshape(-1)
@@ -147,6 +208,10 @@ class HlslPrinter(Conflicts, GlslesPrinter):
             parts = ["true" if x else "false" for x in flat]
         return parts[0] if not t.shape else f"{type_name(t)}({', '.join(parts)})"
 
+    def _twice(self, e) -> bool:
+        # sequencing puts every operand that writes or calls into a temporary first
+        return self._sequencing() or super()._twice(e)
+
     def _writes(self, e) -> bool:
         """Whether e may write anything (a call of a function that writes nothing does
         not: HLSL may run it where GLSL would not)."""
@@ -157,7 +222,7 @@ class HlslPrinter(Conflicts, GlslesPrinter):
         an operation's operands left to right, the evaluator (as Mesa) those that write
         first, so a pure operand left of one that writes what it reads is read at
         another time (HLSL itself leaves the order open)."""
-        if len(operands) < 2 or all(x.pure for x in operands):
+        if len(operands) < 2 or all(x.pure for x in operands) or self._sequencing():
             return
         for j, q in enumerate(operands):
             if not q.pure:
