@@ -90,7 +90,7 @@ def test_the_exported_files_translated(path, language):
 def test_brdf_explorers_files_translated(language):
     ran = [agrees(p, language, trials=2, n=1500, hemisphere=True, frame=False, seed=7)
            for p in SHIPPED]
-    assert sum(ran) >= 38, f"{len(ran) - sum(ran)} of {len(ran)} refused"
+    assert all(ran), f"{len(ran) - sum(ran)} of {len(ran)} refused"
 
 
 @pytest.mark.parametrize("language", LANGUAGES)

@@ -480,3 +480,22 @@ def _glslang_error(tool: str, shader: str) -> str:
         return ""
     errors = [ln for ln in r.stdout.splitlines() if ln.startswith("ERROR")]
     return errors[0] if errors else r.stdout.strip()[-300:]
+
+
+def compute_translation(printer_class, brdf) -> str:
+    """The text of a printer of a file with a compute entry (hlsl.py, wgsl.py): run()
+    of printer_class(items, program, LOOP_CAP) told the file's parameters and name."""
+    import os
+    from ...errors import one_line_name
+
+    def make():
+        p = printer_class(brdf.ast, brdf.program, LOOP_CAP)
+        p._parameters = brdf.parameters
+        p._path = one_line_name(os.path.basename(str(brdf.path or "shader")))
+        return p
+    try:
+        return fresh_run(make, "run")[1]
+    except GLSLError as exc:
+        raise exc.located(brdf.path) from None
+    except EmitError as exc:
+        raise brdf.error(exc.message, exc.pos) from None

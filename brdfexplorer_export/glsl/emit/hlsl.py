@@ -36,15 +36,13 @@ in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
 """
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
-from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError, fresh_run
-from .glsles import GlslesPrinter, STEPS, INIT, float_literal as _es_float
+from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError
+from .glsles import compute_translation, GlslesPrinter, STEPS, INIT, float_literal as _es_float
 
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
@@ -489,18 +487,4 @@ class HlslPrinter(Conflicts, GlslesPrinter):
 def translate(brdf) -> str:
     """The HLSL of a loaded program.BRDF (BrdfxError at the file's line and column for
     what has no HLSL form)."""
-    from ...errors import one_line_name
-    from ..compile import LOOP_CAP
-    from ..errors import GLSLError
-
-    def make():
-        p = HlslPrinter(brdf.ast, brdf.program, LOOP_CAP)
-        p._parameters = brdf.parameters
-        p._path = one_line_name(os.path.basename(str(brdf.path or "shader")))
-        return p
-    try:
-        return fresh_run(make, "run")[1]
-    except GLSLError as exc:
-        raise exc.located(brdf.path) from None
-    except EmitError as exc:
-        raise brdf.error(exc.message, exc.pos) from None
+    return compute_translation(HlslPrinter, brdf)

@@ -38,15 +38,13 @@ WGSL lacks, and how the printed code keeps the GLSL's meaning as the evaluator r
 """
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
-from .base import P_ASSIGN, P_ATOM, P_POSTFIX, P_UNARY, PREC, EmitError, fresh_run, indent
-from .glsles import INIT, STEPS, GlslesPrinter, _clean
+from .base import P_ASSIGN, P_ATOM, P_POSTFIX, P_UNARY, PREC, EmitError, indent
+from .glsles import compute_translation, INIT, STEPS, GlslesPrinter
 
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
@@ -799,18 +797,4 @@ def _reindent(lines, pad):
 def translate(brdf) -> str:
     """The WGSL of a loaded program.BRDF (BrdfxError at the file's line and column for
     what has no WGSL form)."""
-    from ...errors import one_line_name
-    from ..compile import LOOP_CAP
-    from ..errors import GLSLError
-
-    def make():
-        p = WgslPrinter(brdf.ast, brdf.program, LOOP_CAP)
-        p._parameters = brdf.parameters
-        p._path = one_line_name(os.path.basename(str(brdf.path or "shader")))
-        return p
-    try:
-        return fresh_run(make, "run")[1]
-    except GLSLError as exc:
-        raise exc.located(brdf.path) from None
-    except EmitError as exc:
-        raise brdf.error(exc.message, exc.pos) from None
+    return compute_translation(WgslPrinter, brdf)
