@@ -271,3 +271,23 @@ def test_brdf_explorers_cooktorrance_pow_of_a_negative_base_at_l_equals_v():
     s = f["first"]
     assert (s["theta_L"], s["phi_L"]) == (s["theta_V"], s["phi_V"])   # L = V
     assert -1e-6 < f["operands"][0] < 0 and f["operands"][1] == 5.0
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_the_translations_give_the_same_findings(tmp_path, name):
+    """The held-out cases with the HLSL and WGSL rows: the same findings as without
+    them, and where a translation disagrees with the evaluator it is inside a finding."""
+    path = write(tmp_path, name, CASES[name][0])
+    alone = portability.run_portability(path, quick=True, others=())
+    report = portability.run_portability(path, quick=True, others=("hlsl", "wgsl"))
+    def strip(fs):     # what each backend returns at the sample is the rows' own
+        return [{k: v for k, v in f.items() if k != "backends"} for f in fs]
+    assert strip(report["findings"]) == strip(alone["findings"]) != [] or not alone["findings"]
+    rows = {b["backend"]: b for b in report["backends"]}
+    for backend in ("HLSL on Vulkan", "WGSL on Vulkan"):
+        row = rows[backend]
+        if "skipped" in row:
+            if os.environ.get("BRDFX_REQUIRE_GL") == "1":
+                pytest.fail(row["skipped"])
+            pytest.skip(row["skipped"])
+        assert row["disagree_unexplained"] == 0, (backend, row)
