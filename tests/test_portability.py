@@ -282,7 +282,7 @@ def test_the_translations_give_the_same_findings(tmp_path, name):
     report = portability.run_portability(path, quick=True, others=("hlsl", "wgsl"))
     def strip(fs):     # what each backend returns at the sample is the rows' own
         return [{k: v for k, v in f.items() if k != "backends"} for f in fs]
-    assert strip(report["findings"]) == strip(alone["findings"]) != [] or not alone["findings"]
+    assert strip(report["findings"]) == strip(alone["findings"])
     rows = {b["backend"]: b for b in report["backends"]}
     for backend in ("HLSL on Vulkan", "WGSL on Vulkan"):
         row = rows[backend]
