@@ -482,6 +482,25 @@ def _glslang_error(tool: str, shader: str) -> str:
     return errors[0] if errors else r.stdout.strip()[-300:]
 
 
+def indexed_tables(items, program) -> set:
+    """ids of the constant array globals (tables) that the code only indexes: the HLSL and
+    WGSL printers make each a function of the index with a switch. lavapipe compiles a
+    per-invocation array of naga's SPIR-V slowly (compare_wide.brdf's tables took
+    minutes); a switch of constants becomes a lookup table."""
+    tables = {id(s) for s in program.globals if s.const and s.type.array is not None}
+    if not tables:
+        return set()
+    bases, names = set(), []
+    for item in items:
+        for n in ast.walk(item):
+            if type(n) is ast.Index and type(n.base) is ast.Name:
+                bases.add(id(n.base))
+            elif type(n) is ast.Name and getattr(n, "sym", None) is not None:
+                names.append(n)
+    whole = {id(n.sym) for n in names if id(n.sym) in tables and id(n) not in bases}
+    return tables - whole
+
+
 def compute_translation(printer_class, brdf) -> str:
     """The text of a printer of a file with a compute entry (hlsl.py, wgsl.py): run()
     of printer_class(items, program, LOOP_CAP) told the file's parameters and name."""

@@ -42,7 +42,8 @@ from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
 from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError
-from .glsles import compute_translation, GlslesPrinter, STEPS, INIT, float_literal as _es_float
+from .glsles import (INIT, STEPS, GlslesPrinter, compute_translation, float_literal as _es_float,
+                     indexed_tables)
 
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
@@ -131,6 +132,7 @@ class HlslPrinter(Conflicts, GlslesPrinter):
         self.elementwise = set()          # (name, types) of componentwise int helpers
         self._root = None                 # an expression statement's own expression
         super().__init__(items, program, loop_cap)
+        self.switched = indexed_tables(items, program)   # tables printed as functions
         self.conflicts_init(program)
 
     def expr(self, e, prec=-1):
@@ -228,6 +230,12 @@ class HlslPrinter(Conflicts, GlslesPrinter):
                 if any(p.pure and writes & self._rw(p)[0] for p in operands[:j]):
                     self._refuse(e, "an operand that writes what an operand left of it reads")
 
+    def x_Index(self, e):
+        if type(e.base) is ast.Name and id(e.base.sym) in self.switched:
+            # a table read: an index past either end is clamped, as the evaluator's
+            return f"{self.sym_name(e.base.sym)}_at({self.expr(e.index, P_ASSIGN)})", P_POSTFIX
+        return super().x_Index(e)
+
     def x_Call(self, e):
         self._ordered(e, e.args)
         return super().x_Call(e)
@@ -313,10 +321,19 @@ class HlslPrinter(Conflicts, GlslesPrinter):
         name, t = self.sym_name(sym), sym.type
         value = zero(t) if init is None else (self._array_init(init) or
                                               self.expr(init, P_ASSIGN))
+        if id(sym) in self.switched and init is not None and init.const:
+            one = Type(t.base, t.shape)
+            v = np.asarray(constant_value(init, np.float32)).reshape(t.array, -1)
+            values = [self._value_text(one, row) for row in v]
+            # cases that assign (as the WGSL printer's: a switch of returns met a
+            # lavapipe bug there)
+            cases = "".join(f"    case {k}: r = {x}; break;\n" for k, x in enumerate(values[:-1]))
+            return (f"{type_name(one)} {name}_at(int i)   // {name}[i]\n{{\n"
+                    f"    {type_name(one)} r;\n    switch (max(i, 0)) {{\n{cases}"
+                    f"    default: r = {values[-1]}; break;\n    }}\n    return r;\n}}\n")
         if sym.const and t.array is not None:
-            # a constant table is a plain static (Private, initialised): wgpu's SPIR-V
-            # reader copies a `static const` or local const array at every read, which
-            # took lavapipe 98 s to compile for compare_wide.brdf (1.7 s this way)
+            # a table read whole too: a plain static (naga copies a `static const` array
+            # at every read)
             return f"static {declaration(t, name)} = {value};\n"
         if sym.const:
             return f"static const {declaration(t, name)} = {value};\n"

@@ -44,7 +44,7 @@ from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
 from .base import P_ASSIGN, P_ATOM, P_POSTFIX, P_UNARY, PREC, EmitError, indent
-from .glsles import compute_translation, INIT, STEPS, GlslesPrinter
+from .glsles import INIT, STEPS, GlslesPrinter, compute_translation, indexed_tables
 
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
@@ -133,6 +133,7 @@ class WgslPrinter(GlslesPrinter):
         self.structs: list[str] = []
         self._outs = None                 # in a function with outs: its out locals
         super().__init__(items, program, loop_cap)
+        self.switched = indexed_tables(items, program)   # tables printed as functions
         self._nfuncs = 0
         for item in items:
             if isinstance(item, ast.FunctionDef) and item.key not in self.fnames:
@@ -493,6 +494,9 @@ class WgslPrinter(GlslesPrinter):
         return f"{type_name(e.type)}({self._operand(e.operand)})", P_POSTFIX
 
     def x_Index(self, e):
+        if type(e.base) is ast.Name and id(e.base.sym) in self.switched:
+            # a table read: an index past either end is clamped, as the evaluator's
+            return f"{self.sym_name(e.base.sym)}_at({self._operand(e.index)})", P_POSTFIX
         base = self.expr(e.base, P_POSTFIX - 0.1)
         if isinstance(e.base, ast.Field) and len(e.base.swizzle) > 1:
             base = f"({base})"
@@ -707,6 +711,19 @@ class WgslPrinter(GlslesPrinter):
     # ------------------------------------------------------------ program
     def global_decl(self, sym, init):
         name, t = self.sym_name(sym), sym.type
+        if id(sym) in self.switched and init is not None and init.const:
+            one = Type(t.base, t.shape)
+            v = np.asarray(constant_value(init, np.float32)).reshape(t.array, -1)
+            values = [value_text(one, row) for row in v]
+            if not any("brdfx_zero" in x for x in values):
+                # cases that assign, not return: lavapipe gave one case's value for
+                # every index of a 256-case switch of returns from naga's SPIR-V
+                cases = "".join(f"        case {k}i: {{ r = {x}; }}\n"
+                                for k, x in enumerate(values[:-1]))
+                return (f"fn {name}_at(i: i32) -> {type_name(one)} {{   // {name}[i]\n"
+                        f"    var r: {type_name(one)};\n    switch (max(i, 0i)) {{\n{cases}"
+                        f"        default: {{ r = {values[-1]}; }}\n    }}\n    return r;\n}}\n")
+            self.switched.discard(id(sym))
         if init is not None and init.const:
             # a constant (a table's elements each folded): a WGSL const-expression,
             # unless it holds an infinity or NaN (a run-time zero makes those)
