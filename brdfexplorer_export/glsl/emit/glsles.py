@@ -484,9 +484,9 @@ def _glslang_error(tool: str, shader: str) -> str:
 
 def indexed_tables(items, program) -> set:
     """ids of the constant array globals (tables) that the code only indexes: the HLSL and
-    WGSL printers make each a function of the index with a switch. lavapipe compiles a
-    per-invocation array of naga's SPIR-V slowly (compare_wide.brdf's tables took
-    minutes); a switch of constants becomes a lookup table."""
+    WGSL printers make each a function of the index with a switch: lavapipe compiled a
+    per-invocation array of naga's SPIR-V for minutes (compare_wide.brdf's tables),
+    and a switch of constants becomes a lookup table."""
     tables = {id(s) for s in program.globals if s.const and s.type.array is not None}
     if not tables:
         return set()
