@@ -49,20 +49,21 @@ from .glsles import INIT, STEPS, GlslesPrinter, compute_translation, indexed_tab
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
 _SWZ = str.maketrans("stpqrgba", "xyzwxyzw")
-_RENAMED = {"inversesqrt": "inverseSqrt", "faceforward": "faceForward", "roundEven": "round",
-            "atan": "atan"}
+_RENAMED = {"inversesqrt": "inverseSqrt", "faceforward": "faceForward", "roundEven": "round"}
 _COMPARE = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">",
             "greaterThanEqual": ">=", "equal": "==", "notEqual": "!="}
 _SPLAT_ARGS = ("min", "max", "clamp", "step", "smoothstep", "mix")
 _BITWISE = ("&", "|", "^")
 _HELPERS = """var<private> brdfx_steps: i32 = 0i;
 var<private> brdfx_zero: u32 = 0u;   // 0, known only at run time (see wgsl.py)
-fn brdfx_inverse2(m: mat2x2<f32>) -> mat2x2<f32> {
-    return mat2x2<f32>(m[1][1], -m[0][1], -m[1][0], m[0][0]) * (1.0 / determinant(m));
+fn brdfx_inverse2(m: mat2x2<f32>) -> mat2x2<f32> {   // the adjugate over the determinant
+    let d = determinant(m);
+    return mat2x2<f32>(vec2<f32>(m[1][1], -m[0][1]) / d, vec2<f32>(-m[1][0], m[0][0]) / d);
 }
 fn brdfx_inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
-    let c = mat3x3<f32>(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
-    return transpose(c) * (1.0 / dot(m[0], c[0]));
+    let c = transpose(mat3x3<f32>(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1])));
+    let d = dot(m[0], cross(m[1], m[2]));
+    return mat3x3<f32>(c[0] / d, c[1] / d, c[2] / d);
 }
 """
 
