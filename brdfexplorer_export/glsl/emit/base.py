@@ -392,6 +392,17 @@ def lvalue_root(e):
     return e
 
 
+def place_ids(e) -> set:
+    """ids of the nodes of an l-value that name the place written (`a[i].yz`: the Field,
+    the Index and `a`; not the index `i`, which runs as any operand)."""
+    out = set()
+    while isinstance(e, (ast.Field, ast.Index)):
+        out.add(id(e))
+        e = e.base
+    out.add(id(e))
+    return out
+
+
 def written_globals(program) -> set:
     """ids of the global symbols some function assigns, increments or passes as out."""
     out = set()

@@ -41,7 +41,7 @@ import numpy as np
 from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
-from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError
+from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError, place_ids
 from .glsles import (INIT, STEPS, GlslesPrinter, compute_translation, float_literal as _es_float,
                      indexed_tables)
 
@@ -131,6 +131,7 @@ class HlslPrinter(Conflicts, GlslesPrinter):
     def __init__(self, items, program, loop_cap):
         self.elementwise = set()          # (name, types) of componentwise int helpers
         self._root = None                 # an expression statement's own expression
+        self._lvalues = set()             # ids of what is written (never a temporary)
         super().__init__(items, program, loop_cap)
         self.switched = indexed_tables(items, program)   # tables printed as functions
         self.conflicts_init(program)
@@ -141,7 +142,8 @@ class HlslPrinter(Conflicts, GlslesPrinter):
         if e.const and type(e) not in (ast.Name, ast.Literal) and e.type.array is None:
             return self._value_text(e.type, constant_value(e, np.float32))
         if self._sequencing() and not e.pure and e is not self._root \
-                and e.type.base != "void" and e.type.array is None:
+                and id(e) not in self._lvalues and e.type.base != "void" \
+                and e.type.array is None:
             # an operand that writes or calls runs now, into a temporary declared
             # before the statement: the evaluator's order (the writing operands first,
             # left to right, the pure ones read after them), whatever glslang's is
@@ -236,7 +238,16 @@ class HlslPrinter(Conflicts, GlslesPrinter):
             return f"{self.sym_name(e.base.sym)}_at({self.expr(e.index, P_ASSIGN)})", P_POSTFIX
         return super().x_Index(e)
 
+    def target(self, e):
+        self._lvalues |= place_ids(e)
+        return super().target(e)
+
     def x_Call(self, e):
+        t = e.target
+        outs = ([i for i, p in enumerate(t.params) if p.qualifier != "in"]
+                if isinstance(t, ast.FunctionDef) else t.outs)
+        for i in outs:           # an out argument is written: the place, not a copy
+            self._lvalues |= place_ids(e.args[i])
         self._ordered(e, e.args)
         return super().x_Call(e)
 

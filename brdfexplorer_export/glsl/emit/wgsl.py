@@ -43,7 +43,7 @@ import numpy as np
 from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
-from .base import P_ASSIGN, P_ATOM, P_POSTFIX, P_UNARY, PREC, EmitError, indent
+from .base import P_ASSIGN, P_ATOM, P_POSTFIX, P_UNARY, PREC, EmitError, indent, place_ids
 from .glsles import INIT, STEPS, GlslesPrinter, compute_translation, indexed_tables
 
 ENTRY = "brdfx_eval"
@@ -133,6 +133,8 @@ class WgslPrinter(GlslesPrinter):
         self.fnames = {}                  # FunctionDef key -> printed name
         self.structs: list[str] = []
         self._outs = None                 # in a function with outs: its out locals
+        self._lvalues = set()             # ids of what is written (never a temporary)
+        self._places = {}                 # id(l-value) -> its places, printed once
         super().__init__(items, program, loop_cap)
         self.switched = indexed_tables(items, program)   # tables printed as functions
         self._nfuncs = 0
@@ -344,7 +346,7 @@ class WgslPrinter(GlslesPrinter):
             return e.text
         if e.const and type(e) not in (ast.Name, ast.Literal) and e.type.array is None:
             return value_text(e.type, constant_value(e, np.float32))
-        if not e.pure and self._hoisted is not None:
+        if not e.pure and self._hoisted is not None and id(e) not in self._lvalues:
             # a writing operand runs now, into a temporary (the evaluator's order)
             text = self._effect_value(e)
             if text is None:
@@ -361,6 +363,7 @@ class WgslPrinter(GlslesPrinter):
             return self._read(e.target)
         if isinstance(e, (ast.Unary, ast.Postfix)) and e.op in ("++", "--"):
             before = None
+            self._lvalue(e.operand)           # its place first: an index runs once
             if isinstance(e, ast.Postfix):
                 before = self._temp_name()
                 self._emit(f"let {before} = {self._read(e.operand)};\n")
@@ -406,9 +409,14 @@ class WgslPrinter(GlslesPrinter):
 
     # ------------------------------------------------------------ writes
     def _lvalue(self, e) -> list[tuple[str, int | None]]:
-        """The written places of an l-value: [(text, component of the value or None)]."""
-        if not e.pure:
-            self._refuse(e, "an assignment target that writes")
+        """The written places of an l-value: [(text, component of the value or None)],
+        printed once (an index that writes, `a[i++]`, runs once)."""
+        if id(e) not in self._places:
+            self._lvalues |= place_ids(e)
+            self._places[id(e)] = self._lvalue_places(e)
+        return self._places[id(e)]
+
+    def _lvalue_places(self, e):
         if isinstance(e, ast.Field):
             base, comps = _root(e)
             base = self.expr(base, P_POSTFIX - 0.1)
@@ -430,6 +438,13 @@ class WgslPrinter(GlslesPrinter):
         return [(self._read(e), None)]
 
     def _read(self, e) -> str:
+        places = self._places.get(id(e))
+        if places is not None and places and not isinstance(places[0][1], tuple):
+            if len(places) == 1:
+                return places[0][0]
+            return f"{type_name(e.type)}({', '.join(p for p, _ in places)})"
+        if places is not None:             # v.yz[i]: read the vector's component again
+            self._refuse(e, "the value of a write to a swizzle indexed at run time")
         return getattr(self, "x_" + type(e).__name__)(e)[0]
 
     def _store(self, target, op, value: str, vtype):
