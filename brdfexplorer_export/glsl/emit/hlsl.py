@@ -32,7 +32,11 @@ in brdfx_init()) with HLSL's types and what GLSL means where HLSL differs:
   evaluator's order, and a side of `&&`, `||` or `?:` that writes runs in an `if`; in
   a condition or a loop's header, where there is no room for that, such a side, or an
   operand that writes what an operand left of it reads, is refused;
-- matrixCompMult is printed row by row (glslang reads a matrix `*` as a product).
+- matrixCompMult is printed row by row (glslang reads a matrix `*` as a product);
+- constant expressions are the evaluator's folded values, an infinity or NaN from a
+  run-time zero (glslang folds `1.0 / 0.0` into a literal naga refuses); modf and frexp
+  are helpers (naga reads neither of glslang's forms);
+- a constant table read only by index is a function of a switch (glsles.indexed_tables).
 """
 from __future__ import annotations
 
