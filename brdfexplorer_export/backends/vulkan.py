@@ -5,6 +5,7 @@ Mesa's lavapipe on a machine without a GPU.
     prog = VulkanProgram(load_file("x.brdf"))
     prog.evaluate(L, V, N, X, Y, params)      # (..., 3) float32, as GLProgram's
     prog.device                               # "llvmpipe (LLVM 15.0.6, 256 bits)"
+    TranslationProgram(bf, "hlsl")            # its HLSL or WGSL translation, the same way
 
 The wrapper is the AMD compiler's (isa/amd.py: the parameters in a std140 uniform block
 at binding 0, a bool as a 32-bit uint; L, V, N, X, Y per lane in a storage buffer at
@@ -181,14 +182,31 @@ class Kernel:
         return got.reshape(lanes, 3)[:n]
 
 
-class VulkanProgram:
+class _OnVulkan:
+    """What the Vulkan programs share: the file's parameters, and float32 lanes."""
+    backend = "vulkan"
+
+    @property
+    def parameters(self):
+        return self.file.parameters
+
+    def _lanes(self, precision, L, V, N, X, Y):
+        """gl.lanes(L, V, N, X, Y): the arrays, their lane shape, the (count, 15) rows."""
+        from .gl import lanes
+        if precision != "float32":
+            raise BrdfxError(f"the {self.backend} backend computes in float32 only, "
+                             f"not {precision}")
+        return lanes(L, V, N, X, Y)
+
+
+class VulkanProgram(_OnVulkan):
     """A compiled .brdf file with evaluate(L, V, N, X, Y, params) on Vulkan."""
 
     def __init__(self, bf: BrdfFile, max_work: int | None = None):
-        from .gl import lanes, uniform_values
+        from .gl import uniform_values
         from .isa import amd
         self.file, self.max_work = bf, max_work
-        self._uniforms, self._lanes = uniform_values, lanes
+        self._uniforms = uniform_values
         counted = []
         check_work(bf, max_work, counted)
         self._counted = counted[0] if counted else None
@@ -204,16 +222,10 @@ class VulkanProgram:
                              "its SPIR-V", bf.path)
         self.device = self.kernel.device
 
-    @property
-    def parameters(self):
-        return self.file.parameters
-
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32"):
         """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
-        if precision != "float32":
-            raise BrdfxError(f"the vulkan backend computes in float32 only, not {precision}")
-        arrays, shape, data = self._lanes(L, V, N, X, Y)
+        arrays, shape, data = self._lanes(precision, L, V, N, X, Y)
         values = self._uniforms(self.file, params)
         if self._counted is not None:
             self._counted.evaluate(*arrays, params=params,
@@ -242,7 +254,7 @@ def hlsl_spirv(text: str) -> bytes:
             return f.read()
 
 
-class TranslationProgram:
+class TranslationProgram(_OnVulkan):
     """A .brdf file's HLSL or WGSL translation (glsl/emit: what `brdfx translate`
     writes, with its compute entry brdfx_eval), run on Vulkan: HLSL through glslang's
     HLSL front end to SPIR-V, WGSL as it is (wgpu's naga reads both), with
@@ -256,7 +268,7 @@ class TranslationProgram:
         why = missing()
         if why:
             raise VulkanUnavailable(why)
-        self.file, self.language = bf, language
+        self.file, self.language, self.backend = bf, language, language
         self.source = emit.translate(program.from_file(bf), language)
         code = self.source
         if language == "hlsl":
@@ -268,18 +280,10 @@ class TranslationProgram:
                              f"the {language.upper()} translation", bf.path)
         self.device = self.kernel.device
 
-    @property
-    def parameters(self):
-        return self.file.parameters
-
     def evaluate(self, L, V, N=(0, 0, 1), X=(1, 0, 0), Y=(0, 1, 0), params=None,
                  precision="float32"):
         """BRDF(L, V, N, X, Y) for broadcast (..., 3) inputs, float32, shape (..., 3)."""
         from . import host
-        if precision != "float32":
-            raise BrdfxError(f"the {self.language} backend computes in float32 only, "
-                             f"not {precision}")
-        shape = np.broadcast_shapes(*(np.shape(a) for a in (L, V, N, X, Y)))[:-1]
-        rows = host.directions(L, V, N, X, Y)
+        _, shape, rows = self._lanes(precision, L, V, N, X, Y)
         values = host.parameter_values(self.parameters, params)
         return self.kernel.run(rows, {1: values.tobytes()}).reshape(*shape, 3)

@@ -357,12 +357,7 @@ class GlslesPrinter(Printer):
                 name = self.sym_name(sym)
                 uniforms[sym.name] = name
                 decls.append(f"uniform {declaration(sym.type, name)};\n")
-        body = []
-        for item in self.items:
-            if isinstance(item, ast.FunctionDef):
-                body.append(self.function(item))
-            elif isinstance(item, ast.Decl):
-                body += [self.global_decl(d.sym, d.init) for d in item.declarators]
+        body = self.program_items()
         init = (f"void {INIT}() {{\n    {STEPS} = 0;\n    {SITE} = 0;\n"
                 f"{''.join(self.deferred)}}}\n")
         checks = [f"int {SITE} = 0;",
@@ -373,6 +368,36 @@ class GlslesPrinter(Printer):
             + "".join(body) + init
         return Emitted("".join(decls), source, self.function_name("BRDF"), uniforms,
                        self.loop_cap, list(self.sites))
+
+    def program_items(self) -> list[str]:
+        """The snippet's functions and globals, printed in source order."""
+        body = []
+        for item in self.items:
+            if isinstance(item, ast.FunctionDef):
+                body.append(self.function(item))
+            elif isinstance(item, ast.Decl):
+                body += [self.global_decl(d.sym, d.init) for d in item.declarators]
+        return body
+
+    def parameter_lines(self, declare: str, types: dict, zero: str):
+        """(declarations, assignments in brdfx_init()) of the file's parameters read
+        from the flat list brdfx_params (file order; a colour 3 floats, a bool one
+        float): for a compute translation. declare: "... {t} ... {name} ..."; types:
+        the dialect's names of float, bool and color; zero: its 0.0."""
+        uniforms = {s.name: self.sym_name(s) for s in self.program.globals
+                    if s.qualifier == "uniform" and s.pos is None}
+        decls, reads, k = [], [], 0
+        for p in self._parameters:
+            width = 3 if p.kind == "color" else 1
+            name = uniforms.get(p.name)     # None: a parameter the snippet never declares
+            if name is not None:
+                values = [f"brdfx_params[{i}]" for i in range(k, k + width)]
+                value = (f"{types['color']}({', '.join(values)})" if p.kind == "color" else
+                         values[0] + (f" != {zero}" if p.kind == "bool" else ""))
+                decls.append(declare.format(t=types[p.kind], name=name))
+                reads.append(f"    {name} = {value};\n")
+            k += width
+        return decls, reads
 
     def polyfill_lines(self) -> list[str]:
         out = []

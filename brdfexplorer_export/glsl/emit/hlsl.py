@@ -463,32 +463,10 @@ class HlslPrinter(Conflicts, GlslesPrinter):
 
     # ------------------------------------------------------------ program
     def run(self) -> str:
-        uniforms, reads, k = {}, [], 0
-        for sym in self.program.globals:
-            if sym.qualifier == "uniform" and sym.pos is None:
-                uniforms[sym.name] = self.sym_name(sym)
-        body = []
-        for item in self.items:
-            if isinstance(item, ast.FunctionDef):
-                body.append(self.function(item))
-            elif isinstance(item, ast.Decl):
-                body += [self.global_decl(d.sym, d.init) for d in item.declarators]
-        decls = []
-        for p in self._parameters:
-            name = uniforms.get(p.name)
-            t = {"float": "float", "bool": "bool", "color": "float3"}[p.kind]
-            if name is None:                  # a parameter the snippet never declares
-                k += 3 if p.kind == "color" else 1
-                continue
-            decls.append(f"static {t} {name};\n")
-            if p.kind == "color":
-                reads.append(f"    {name} = float3(brdfx_params[{k}], brdfx_params[{k + 1}], "
-                             f"brdfx_params[{k + 2}]);\n")
-                k += 3
-            else:
-                value = f"brdfx_params[{k}]" + (" != 0.0" if p.kind == "bool" else "")
-                reads.append(f"    {name} = {value};\n")
-                k += 1
+        body = self.program_items()
+        decls, reads = self.parameter_lines(
+            "static {t} {name};\n", {"float": "float", "bool": "bool", "color": "float3"},
+            "0.0")
         helpers = _HELPERS + "".join(
             f"int{n} {h}(int{n} a, int{n} b) {{ return int{n}("
             + ", ".join(f"{h}(a[{i}], b[{i}])" for i in range(n)) + "); }\n"

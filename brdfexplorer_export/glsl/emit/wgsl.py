@@ -752,30 +752,10 @@ class WgslPrinter(GlslesPrinter):
         return f"var<private> {name}: {type_name(t)};\n"
 
     def run(self) -> str:
-        uniforms, reads, k = {}, [], 0
-        for sym in self.program.globals:
-            if sym.qualifier == "uniform" and sym.pos is None:
-                uniforms[sym.name] = self.sym_name(sym)
-        body = []
-        for item in self.items:
-            if isinstance(item, ast.FunctionDef):
-                body.append(self.function(item))
-            elif isinstance(item, ast.Decl):
-                body += [self.global_decl(d.sym, d.init) for d in item.declarators]
-        decls = []
-        for p in self._parameters:
-            name = uniforms.get(p.name)
-            width = 3 if p.kind == "color" else 1
-            if name is not None:
-                t = {"float": "f32", "bool": "bool", "color": "vec3<f32>"}[p.kind]
-                decls.append(f"var<private> {name}: {t};\n")
-                if p.kind == "color":
-                    value = (f"vec3<f32>(brdfx_params[{k}], brdfx_params[{k + 1}], "
-                             f"brdfx_params[{k + 2}])")
-                else:
-                    value = f"brdfx_params[{k}]" + (" != 0.0f" if p.kind == "bool" else "")
-                reads.append(f"    {name} = {value};\n")
-            k += width
+        body = self.program_items()
+        decls, reads = self.parameter_lines(
+            "var<private> {name}: {t};\n",
+            {"float": "f32", "bool": "bool", "color": "vec3<f32>"}, "0.0f")
         init = (f"fn {INIT}() {{\n    {STEPS} = 0i;\n{''.join(reads)}"
                 f"{''.join(self.deferred)}}}\n")
         entry = self.fnames[next(i.key for i in self.items if isinstance(i, ast.FunctionDef)
