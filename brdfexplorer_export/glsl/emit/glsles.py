@@ -526,6 +526,22 @@ def indexed_tables(items, program) -> set:
     return tables - whole
 
 
+_COMPARE = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">",
+            "greaterThanEqual": ">=", "equal": "==", "notEqual": "!="}
+
+
+def operator_builtin(name: str, args: list[str]) -> str | None:
+    """GLSL built-ins that HLSL and WGSL both spell as operators, or atan2: their text,
+    else None."""
+    if name == "atan" and len(args) == 2:
+        return f"atan2({args[0]}, {args[1]})"
+    if name in _COMPARE:
+        return f"(({args[0]}) {_COMPARE[name]} ({args[1]}))"
+    if name == "not":
+        return f"(!({args[0]}))"
+    return None
+
+
 def compute_translation(printer_class, brdf) -> str:
     """The text of a printer of a file with a compute entry (hlsl.py, wgsl.py): run()
     of printer_class(items, program, LOOP_CAP) told the file's parameters and name."""

@@ -46,8 +46,8 @@ from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
 from .base import P_ASSIGN, P_POSTFIX, PREC, Conflicts, EmitError, place_ids
-from .glsles import (INIT, STEPS, GlslesPrinter, compute_translation, float_literal as _es_float,
-                     indexed_tables)
+from .glsles import (INIT, STEPS, GlslesPrinter, compute_translation, indexed_tables,
+                     operator_builtin, float_literal as _es_float)
 
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
@@ -69,8 +69,6 @@ _RENAMED = {"mix": "lerp", "fract": "frac", "inversesqrt": "rsqrt", "roundEven":
             "floatBitsToInt": "asint", "intBitsToFloat": "asfloat", "bitCount": "countbits",
             "bitfieldReverse": "reversebits", "findLSB": "firstbitlow",
             "findMSB": "firstbithigh", "dFdx": "ddx", "dFdy": "ddy"}
-_COMPARE = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">",
-            "greaterThanEqual": ">=", "equal": "==", "notEqual": "!="}
 _HELPERS = """static int brdfx_steps = 0;
 static uint brdfx_zero = 0u;   // 0, known only at run time (see float_literal)
 // GLSL's int / and % where C's (and HLSL's) are undefined, as the evaluator gives them
@@ -409,12 +407,9 @@ class HlslPrinter(Conflicts, GlslesPrinter):
     # ------------------------------------------------------------ built-ins
     def builtin_call(self, e, args):
         name, types = e.name, [a.type for a in e.args]
-        if name == "atan" and len(args) == 2:
-            return f"atan2({args[0]}, {args[1]})"
-        if name in _COMPARE:
-            return f"(({args[0]}) {_COMPARE[name]} ({args[1]}))"
-        if name == "not":
-            return f"(!({args[0]}))"
+        text = operator_builtin(name, args)
+        if text is not None:
+            return text
         if name == "mod":
             return f"(({args[0]}) - ({args[1]}) * floor(({args[0]}) / ({args[1]})))" \
                 if self._twice(e.args[0]) and self._twice(e.args[1]) else \

@@ -44,14 +44,13 @@ from .. import ast
 from ..fold import value as constant_value
 from ..types import Type
 from .base import P_ASSIGN, P_ATOM, P_POSTFIX, P_UNARY, PREC, EmitError, indent, place_ids
-from .glsles import INIT, STEPS, GlslesPrinter, compute_translation, indexed_tables
+from .glsles import (INIT, STEPS, GlslesPrinter, compute_translation, indexed_tables,
+                     operator_builtin)
 
 ENTRY = "brdfx_eval"
 LOCAL_SIZE = 64
 _SWZ = str.maketrans("stpqrgba", "xyzwxyzw")
 _RENAMED = {"inversesqrt": "inverseSqrt", "faceforward": "faceForward", "roundEven": "round"}
-_COMPARE = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">",
-            "greaterThanEqual": ">=", "equal": "==", "notEqual": "!="}
 _SPLAT_ARGS = ("min", "max", "clamp", "step", "smoothstep", "mix")
 _BITWISE = ("&", "|", "^")
 _HELPERS = """var<private> brdfx_steps: i32 = 0i;
@@ -688,12 +687,9 @@ class WgslPrinter(GlslesPrinter):
 
     def builtin_call(self, e, args):
         name, types, t = e.name, [a.type for a in e.args], e.type
-        if name == "atan" and len(args) == 2:
-            return f"atan2({args[0]}, {args[1]})"
-        if name in _COMPARE:
-            return f"(({args[0]}) {_COMPARE[name]} ({args[1]}))"
-        if name == "not":
-            return f"(!({args[0]}))"
+        text = operator_builtin(name, args)
+        if text is not None:
+            return text
         if name == "mod":
             y = self._splat(args[1], types[1], types[0])
             return f"(({args[0]}) - ({y}) * floor(({args[0]}) / ({y})))"
